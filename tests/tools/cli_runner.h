@@ -46,12 +46,25 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
-inline Outcome run_cli(const std::vector<std::string>& args) {
+/// Runs the CLI; with limit_kib > 0, under `ulimit -v limit_kib` (address
+/// space, so an allocation beyond it fails). Under AddressSanitizer, which
+/// reserves terabytes of address space, ASan's max_allocation_size_mb is
+/// the limit instead (an allocation beyond it aborts the process).
+inline Outcome run_cli(const std::vector<std::string>& args, long limit_kib = 0) {
   static int n = 0;
   const std::filesystem::path out = scratch_dir() / ("out" + std::to_string(n) + ".txt");
   const std::filesystem::path err = scratch_dir() / ("err" + std::to_string(n) + ".txt");
   ++n;
-  std::string cmd = quote(AUVPLAN_CLI);
+  std::string cmd;
+  if (limit_kib > 0) {
+#if defined(__SANITIZE_ADDRESS__)
+    cmd = "ASAN_OPTIONS=max_allocation_size_mb=" + std::to_string(limit_kib / 1024) +
+          ":allocator_may_return_null=0 ";
+#else
+    cmd = "ulimit -v " + std::to_string(limit_kib) + " && exec ";
+#endif
+  }
+  cmd += quote(AUVPLAN_CLI);
   for (const std::string& a : args) cmd += " " + quote(a);
   cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(cmd.c_str());

@@ -4,6 +4,7 @@
 // flat-earth mapping, not from the importer.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "nc_fixtures.h"
 
 namespace auvplan::cli::test {
 namespace {
@@ -51,13 +53,6 @@ fs::path scenario(const std::string& name, const std::string& text) {
   return p;
 }
 
-std::string join(const std::vector<double>& v, const char* sep = ", ") {
-  std::ostringstream s;
-  s.precision(10);
-  for (std::size_t i = 0; i < v.size(); ++i) s << (i ? sep : "") << v[i];
-  return s.str();
-}
-
 // Reads a current field file: dims and u v w per cell.
 struct Field {
   int w = 0, h = 0, d = 0;
@@ -85,45 +80,6 @@ Field read_field(const fs::path& p) {
     f.z.push_back(c);
   }
   return f;
-}
-
-// Fixture A: time(2) x depth(3) x lat(4) x lon(5), packed shorts found by
-// standard_name. u = (100 lat_i ... ) chosen linear in lon, lat and depth:
-// raw u = 1000 + 100 i_lat + 10 i_lon + 1 i_depth (time 0), 0 at time 1;
-// u = raw * 0.0005; v = raw_v * 0.002 + 0.1 with raw_v = 5 i_depth.
-std::string cdl_a(const std::string& u_name = "uo",
-                  const std::string& v_dims = "time, depth, lat, lon") {
-  std::vector<double> u;
-  std::vector<double> v;
-  for (int t = 0; t < 2; ++t)
-    for (int k = 0; k < 3; ++k)
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 5; ++i) {
-          u.push_back(t == 0 ? 1000 + 100 * j + 10 * i + k : 0);
-          v.push_back(5 * k);
-        }
-  return "netcdf a {\ndimensions:\n time = 2 ; depth = 3 ; lat = 4 ; lon = 5 ;\n"
-         "variables:\n"
-         " double time(time) ; time:standard_name = \"time\" ; time:units = \"hours since "
-         "2024-01-01\" ;\n"
-         " float depth(depth) ; depth:units = \"m\" ; depth:positive = \"down\" ;\n"
-         " float lat(lat) ; lat:units = \"degrees_north\" ;\n"
-         " float lon(lon) ; lon:units = \"degrees_east\" ;\n"
-         " short " +
-         u_name + "(time, depth, lat, lon) ; " + u_name +
-         ":standard_name = \"eastward_sea_water_velocity\" ; " + u_name +
-         ":scale_factor = 0.0005 ; " + u_name +
-         ":_FillValue = -32767s ;\n"
-         " short vo(" +
-         v_dims +
-         ") ; vo:standard_name = \"northward_sea_water_velocity\" ;"
-         " vo:scale_factor = 0.002 ; vo:add_offset = 0.1 ;\n"
-         "data:\n time = 0, 6 ;\n depth = 0, 10, 20 ;\n lat = 10, 10.02, 10.04, 10.06 ;\n"
-         " lon = 20, 20.02, 20.04, 20.06, 20.08 ;\n " +
-         u_name + " = " + join(u) +
-         " ;\n"
-         " vo = " +
-         join(v) + " ;\n}\n";
 }
 
 const double kLatStep = 0.02;
@@ -203,28 +159,11 @@ TEST(CurrentImport, Trilinear3dLayers) {
   }
 }
 
-// Fixture B: HYCOM-style names, no time or depth axis, float with a fill
-// block (land) of 3 x 3 points around lat index 2, lon index 3. The grid
-// cells sit on the data points (0.01 degrees = 1111.9508 m at the equator).
+// Fixture B (nc_fixtures.h). The grid cells sit on the data points (0.01
+// degrees = 1111.9508 m at the equator).
 TEST(CurrentImport, FillValuesAreUnknownZero) {
   if (!have_ncgen()) GTEST_SKIP() << "SKIPPED: ncgen (netcdf-bin) not installed";
-  std::vector<double> u;
-  std::vector<double> v;
-  for (int j = 0; j < 6; ++j)
-    for (int i = 0; i < 7; ++i) {
-      const bool land = j >= 1 && j <= 3 && i >= 2 && i <= 4;
-      u.push_back(land ? -999.0 : 0.1 * i);
-      v.push_back(land ? -999.0 : 0.05);
-    }
-  const fs::path nc = make_nc("b",
-                              "netcdf b {\ndimensions:\n lat = 6 ; lon = 7 ;\nvariables:\n"
-                              " double lat(lat) ; lat:standard_name = \"latitude\" ;\n"
-                              " double lon(lon) ; lon:standard_name = \"longitude\" ;\n"
-                              " float water_u(lat, lon) ; water_u:_FillValue = -999.f ;\n"
-                              " float water_v(lat, lon) ; water_v:missing_value = -999.f ;\n"
-                              "data:\n lat = 0, 0.01, 0.02, 0.03, 0.04, 0.05 ;\n"
-                              " lon = 0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06 ;\n water_u = " +
-                                  join(u) + " ;\n water_v = " + join(v) + " ;\n}\n");
+  const fs::path nc = make_nc("b", cdl_b());
   const fs::path grid = scenario("gb.yaml", "grid: {size: [7, 6]}\nstart: [0, 0]\ngoal: [6, 5]\n");
   const fs::path out = dir() / "b.txt";
   const double cell = kEarthRadius * kPi / 180.0 * 0.01;
@@ -319,7 +258,8 @@ TEST(CurrentImport, MalformedInputRejected) {
        good,
        {"--grid", big.string(), "--time", "0", "--depth-range", "0:10"},
        "is outside the data's longitudes"},
-      {"not netcdf", notnc, {"--grid", g}, "cannot open as NetCDF"},
+      {"not netcdf", notnc, {"--grid", g}, "not.nc: magic: not a NetCDF file"},
+      {"no such file", dir() / "none.nc", {"--grid", g}, "none.nc: (file): cannot open"},
       {"bad grid scenario",
        good,
        {"--grid", (dir() / "none.yaml").string()},
@@ -364,6 +304,69 @@ TEST(CurrentFile, LoaderChecks) {
     EXPECT_EQ(o.code, 3) << b.file;
     EXPECT_NE(o.err.find(b.message), std::string::npos) << b.file << ": " << o.err;
   }
+}
+
+// The NetCDF-side fuzz regression inputs (first byte even; the rest is the
+// file, as tests/fuzz/fuzz_current_import.cpp feeds it) through the real
+// CLI under a 512 MB address-space limit. Before the header check, the
+// libnetcdf_* ones made nc_open allocate 1.2 GB and crash (SIGSEGV) or
+// divide by zero (SIGFPE); the others overran the importer's buffers. Each
+// must now be refused with exit 3 and "FILE: FIELD: REASON".
+TEST(CurrentImportHostile, FuzzRegressionsRejectedUnderMemoryLimit) {
+  constexpr long kLimitKib = 512L * 1024L;
+  const fs::path regress = fs::path(AUVPLAN_SOURCE_DIR) / "tests/fuzz/regressions/current_import";
+  const fs::path grid =
+      scenario("ghostile.yaml", "grid: {size: [4, 3, 2]}\nstart: [0, 0, 0]\ngoal: [3, 2, 1]\n");
+  const fs::path out = dir() / "hostile.txt";
+  auto import = [&](const fs::path& nc) {
+    return run_cli(
+        {"current", "import", nc.string(), "--grid", grid.string(), "--origin", "10,20",
+         "--cell-size", "1500", "--time", "0", "--depth-range", "0:10", "-o", out.string()},
+        kLimitKib);
+  };
+  // The limit leaves room for an ordinary import (fixture A, 3D).
+  if (have_ncgen()) {
+    const Outcome ok = import(make_nc("hostile_ok", cdl_a()));
+    EXPECT_EQ(ok.code, 0) << ok.err;
+  }
+  struct Expect {
+    const char* file;
+    const char* field;  ///< nullptr: refused by the importer after nc_open
+    const char* reason;
+  };
+  const std::vector<Expect> known = {
+      {"libnetcdf_huge_attr_count", "var_list.nelems", "23164278 variables cannot fit"},
+      {"libnetcdf_fpe_bad_type", "var_list[0] 'time'.vatt_list[0].name", "name contains byte 0x00"},
+      {"libnetcdf_fpe_var_type_12", "var_list[0] 'lon'.nc_type", "invalid type 12"},
+      {"name_longer_than_nc_max_name", "dim_list[0].name", "longer than NC_MAX_NAME (256)"},
+      {"coord_var_other_dim", nullptr, "dimension 'lat' has no coordinate variable"},
+  };
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(regress)) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  int libnetcdf = 0;
+  for (const fs::path& f : files) {
+    const std::string bytes = read_text(f);
+    if (bytes.empty() || (static_cast<unsigned char>(bytes[0]) & 1U) != 0) continue;  // text side
+    const std::string name = f.filename().string();
+    const fs::path nc = dir() / (name + ".nc");
+    write_text(nc, bytes.substr(1));
+    const Outcome o = import(nc);
+    EXPECT_EQ(o.code, 3) << name << ": " << o.err;
+    const auto it =
+        std::find_if(known.begin(), known.end(), [&](const Expect& k) { return name == k.file; });
+    if (name.rfind("libnetcdf_", 0) == 0) {
+      ++libnetcdf;
+      ASSERT_NE(it, known.end()) << name << ": add its expected field and reason here";
+      ASSERT_NE(it->field, nullptr) << name;
+    }
+    if (it == known.end()) continue;
+    const std::string prefix =
+        nc.string() + ": " + (it->field != nullptr ? std::string(it->field) + ": " : "");
+    EXPECT_EQ(o.err.rfind(prefix, 0), 0U) << name << ": " << o.err;
+    EXPECT_NE(o.err.find(it->reason), std::string::npos) << name << ": " << o.err;
+  }
+  EXPECT_GE(libnetcdf, 3);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_library(auvplan_scenario STATIC
   cmd_plot.cpp
   cmd_export.cpp
   cmd_current_import.cpp
+  netcdf_header_check.cpp
   cmd_movingai.cpp
   cmd_tune.cpp)
 target_include_directories(auvplan_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "current_file.h"
+#include "netcdf_header_check.h"
 #include "output.h"
 #include "scenario.h"
 #include "tool_commands.h"
@@ -126,6 +127,10 @@ struct Var {
 class NcFile {
  public:
   explicit NcFile(const std::string& path) : path_(path) {
+    // libnetcdf trusts the counts of a classic header (huge allocations,
+    // SIGFPE, name overflows): check it first (netcdf_header_check.h).
+    const NetcdfHeaderCheck h = check_netcdf_file(path);
+    if (!h.ok) throw ImportError(path + ": " + h.field + ": " + h.reason);
     const int st = nc_open(path.c_str(), NC_NOWRITE, &id_);
     if (st != NC_NOERR)
       throw ImportError(path + ": cannot open as NetCDF (" + nc_strerror(st) + ")");
@@ -199,7 +204,12 @@ class NcFile {
       if (nc_inq_varid(id_, name, &cv) == NC_NOERR) {
         int cnd = 0;
         check(nc_inq_varndims(id_, cv, &cnd), di.name);
-        if (cnd == 1) {
+        int cdim = -1;
+        if (cnd == 1) check(nc_inq_vardimid(id_, cv, &cdim), di.name);
+        // A coordinate variable is the 1-D variable over its own dimension
+        // (a same-named variable over another one is not, and reading it
+        // into di.len values would overrun).
+        if (cnd == 1 && cdim == d) {
           di.coord.resize(di.len);
           check(nc_get_var_double(id_, cv, di.coord.data()), "reading coordinate " + di.name);
           sn = text_att(cv, "standard_name");
