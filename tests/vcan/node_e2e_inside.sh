@@ -15,32 +15,15 @@ ifname="${3:-vcan0}"
 here=$(dirname "$(realpath "$0")")
 dbc="$here/../../tools/can/auvplan.dbc"
 python=/usr/bin/python3  # Debian's, with python3-can
-work=$(mktemp -d)
+# shellcheck source=tests/vcan/lib.sh
+. "$here/lib.sh"
+vcan_init node_e2e_inside
 dump="$work/candump.log"
 nodelog="$work/node.log"
-dump_pid=""
-node_pid=""
-pos_pid=""
+vcan_show "auvplan-node stderr" "$nodelog"
+vcan_show "candump -L $ifname" "$dump" 60
 
-cleanup() {
-  [ -n "$pos_pid" ] && kill "$pos_pid" 2>/dev/null
-  [ -n "$node_pid" ] && kill "$node_pid" 2>/dev/null
-  [ -n "$dump_pid" ] && kill "$dump_pid" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-fail() {
-  echo "node_e2e_inside: FAIL: $*"
-  echo "--- auvplan-node stderr"
-  cat "$nodelog" 2>/dev/null
-  echo "--- candump -L $ifname (first 60 lines)"
-  head -n 60 "$dump" 2>/dev/null
-  echo "node_e2e_inside: verdict FAIL"
-  exit 1
-}
-
-command -v cansend >/dev/null && command -v candump >/dev/null || fail "can-utils (cansend, candump) not installed"
+need_cmds cansend candump
 [ -x "$bin" ] || fail "$bin is not executable"
 [ -x "$python" ] || fail "$python not found"
 "$python" -c "import can" 2>/dev/null || fail "python3-can is not installed for $python"
@@ -53,24 +36,13 @@ vehicle=2,10,2         # VehiclePosition    18A00011#02282000000000c0 (c = count
 obstacle=9,5,0,10,15,5 # ObstacleReport appear (9,5,0)..(10,15,5): 18A00012#0914004081070A00
 malformed=3
 
-candump -L "$ifname" >"$dump" &
-dump_pid=$!
-ready=0
-for ((i = 0; i < 100; i++)); do  # a probe frame the node does not listen to
-  cansend "$ifname" 18DA0F00#01
-  if grep -q '18DA0F00#01' "$dump"; then ready=1; break; fi
-  sleep 0.1
-done
-[ "$ready" = 1 ] || fail "candump did not start"
+candump_start "$ifname" "$dump"  # the probe frame is not one the node listens to
 
 "$bin" --can "$ifname" --scenario "$scenario" --tick-ms 10 >"$nodelog" 2>&1 &
 node_pid=$!
-for ((i = 0; i < 100; i++)); do  # the first heartbeat goes out on the first tick
-  grep -q ' 18A00020#' "$dump" && break
-  kill -0 "$node_pid" 2>/dev/null || fail "auvplan-node exited early"
-  sleep 0.1
-done
-grep -q ' 18A00020#' "$dump" || fail "no heartbeat from auvplan-node"
+vcan_track "$node_pid"
+# the first heartbeat goes out on the first tick
+wait_for "$dump" ' 18A00020#' 100 "$node_pid" || fail "no heartbeat from auvplan-node (exited early?)"
 
 cansend "$ifname" 18A00013#1128200000000000  # Goal (17,10,2)
 ( c=0
@@ -80,6 +52,7 @@ cansend "$ifname" 18A00013#1128200000000000  # Goal (17,10,2)
     sleep 0.5
   done ) &
 pos_pid=$!
+vcan_track "$pos_pid"
 sleep 2.5
 
 # Malformed: Goal with DLC 3, Command with type 9 (not in the VAL_ table),
@@ -92,23 +65,17 @@ sleep 0.5
 cansend "$ifname" 18A00012#0914004081070A00  # the wall across the path
 sleep 3
 
-kill "$pos_pid" 2>/dev/null
-wait "$pos_pid" 2>/dev/null
-pos_pid=""
+stop_pid "$pos_pid"
 sleep 0.3
-echo "node_e2e_inside: python-can client round trip"
+vcan_note "python-can client round trip"
 "$python" "$here/node_e2e_client.py" "$ifname" 15,3,1 3,12,1 10 || fail "python-can client round trip"
 sleep 1.2
 
-kill -INT "$node_pid"
 node_rc=0
-wait "$node_pid" || node_rc=$?
-node_pid=""
+stop_pid "$node_pid" INT || node_rc=$?
 [ "$node_rc" = 0 ] || fail "auvplan-node exited with $node_rc after SIGINT"
 sleep 0.2
-kill "$dump_pid" 2>/dev/null
-wait "$dump_pid" 2>/dev/null
-dump_pid=""
+stop_pid "$dump_pid"
 
 echo "--- auvplan-node stderr"
 cat "$nodelog"
@@ -122,5 +89,4 @@ fi
 "$python" "$here/node_e2e_check.py" "$dbc" "$scenario" "$work/main.log" \
   --goal "$goal" --vehicle "$vehicle" --obstacle "$obstacle" --malformed "$malformed" ||
   fail "checker"
-echo "node_e2e_inside: verdict PASS"
-exit 0
+pass

@@ -11,59 +11,25 @@
 set -u
 bin=$(realpath "${1:?usage: $0 SELFTEST_BINARY [IFNAME]}")
 ifname="${2:-vcan0}"
-work=$(mktemp -d)
+# shellcheck source=tests/vcan/lib.sh
+. "$(dirname "$(realpath "$0")")/lib.sh"
+vcan_init selftest_inside
 dump="$work/candump.log"
 self="$work/selftest.log"
-dump_pid=""
-self_pid=""
+vcan_show "auvplan-can-selftest output" "$self"
+vcan_show "candump -L $ifname" "$dump" 40
 
-cleanup() {
-  [ -n "$self_pid" ] && kill "$self_pid" 2>/dev/null
-  [ -n "$dump_pid" ] && kill "$dump_pid" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-fail() {
-  echo "selftest_inside: FAIL: $*"
-  echo "--- auvplan-can-selftest output"
-  cat "$self" 2>/dev/null
-  echo "--- candump -L $ifname (first 40 lines)"
-  head -n 40 "$dump" 2>/dev/null
-  echo "selftest_inside: verdict FAIL"
-  exit 1
-}
-
-# wait_for FILE PATTERN TENTHS: bounded wait for a line matching PATTERN.
-wait_for() {
-  local i
-  for ((i = 0; i < $3; i++)); do
-    grep -q -- "$2" "$1" 2>/dev/null && return 0
-    [ -n "$self_pid" ] && ! kill -0 "$self_pid" 2>/dev/null && ! grep -q -- "$2" "$1" && return 1
-    sleep 0.1
-  done
-  return 1
-}
-
-command -v cansend >/dev/null && command -v candump >/dev/null && command -v cangen >/dev/null ||
-  fail "can-utils (cansend, candump, cangen) not installed"
+need_cmds cansend candump cangen
 [ -x "$bin" ] || fail "$bin is not executable"
 ip link show "$ifname" >/dev/null 2>&1 || fail "no interface $ifname"
 
-candump -L "$ifname" >"$dump" &
-dump_pid=$!
 # candump is ready once it records a probe frame (not in the selftest filter).
-ready=0
-for ((i = 0; i < 100; i++)); do
-  cansend "$ifname" 18DA0F00#01
-  if grep -q '18DA0F00#01' "$dump"; then ready=1; break; fi
-  sleep 0.1
-done
-[ "$ready" = 1 ] || fail "candump did not start"
+candump_start "$ifname" "$dump"
 
 "$bin" "$ifname" --expect 3 --timeout-ms 30000 --error-check --overflow-check >"$self" 2>&1 &
 self_pid=$!
-wait_for "$self" '^READY' 300 || fail "selftest did not become ready"
+vcan_track "$self_pid"
+wait_for "$self" '^READY' 300 "$self_pid" || fail "selftest did not become ready"
 
 # Must be filtered out: unknown extended ID, standard ID, remote frame, CAN FD.
 cansend "$ifname" 18DA0099#AA
@@ -77,26 +43,24 @@ cansend "$ifname" 18DA0003#DEADBEEF
 
 # Controller error frames (CAN_ERR_FLAG set; vcan passes them through):
 # error-passive, bus-off, restarted, back to error-active.
-wait_for "$self" '^ERR-READY' 300 || fail "selftest did not reach the error check"
+wait_for "$self" '^ERR-READY' 300 "$self_pid" || fail "selftest did not reach the error check"
 for e in 20000004#0020000000000000 20000040#0000000000000000 \
          20000100#0000000000000000 20000004#0040000000000000; do
   n=$(grep -c '^ERRSTATE' "$self")
   cansend "$ifname" "$e" || fail "cansend error frame $e failed"
-  wait_for "$self" "^ERRSTATE.*error_frames=$((n + 1))\$" 300 || fail "error frame $e not seen"
+  wait_for "$self" "^ERRSTATE.*error_frames=$((n + 1))\$" 300 "$self_pid" || fail "error frame $e not seen"
 done
 
-wait_for "$self" '^FLOOD-READY' 300 || fail "selftest did not reach the overflow check"
+wait_for "$self" '^FLOOD-READY' 300 "$self_pid" || fail "selftest did not reach the overflow check"
 cangen "$ifname" -e -I 18DA0010 -L 8 -D i -g 0 -n 500 || fail "cangen flood failed"
-wait_for "$self" '^DRAINED' 300 || fail "selftest did not drain"
+wait_for "$self" '^DRAINED' 300 "$self_pid" || fail "selftest did not drain"
 cansend "$ifname" 18DA00FE#CAFE
 
-wait "$self_pid"
-rc=$?
-self_pid=""
+rc=0
+wait "$self_pid" || rc=$?
+vcan_untrack "$self_pid"
 sleep 0.3  # let candump record the last frames
-kill "$dump_pid" 2>/dev/null
-wait "$dump_pid" 2>/dev/null
-dump_pid=""
+stop_pid "$dump_pid"
 
 echo "--- auvplan-can-selftest output"
 cat "$self"
@@ -130,11 +94,12 @@ want="passive=1 busoff=0 send=ok;passive=1 busoff=1 send=bus off;passive=1 busof
 [ "$got" = "$want" ] || fail "error-state sequence '$got', expected '$want'"
 # 6. Drops counted.
 overflows=$(sed -n 's/^OVERFLOWS \([0-9]*\)$/\1/p' "$self")
-[ -n "$overflows" ] && [ "$overflows" -gt 0 ] || fail "rx_overflows not reported (got '$overflows')"
+case "$overflows" in
+  "" | 0) fail "rx_overflows not reported (got '$overflows')" ;;
+esac
 drained=$(sed -n 's/^DRAINED \([0-9]*\)$/\1/p' "$self")
 [ $((drained + overflows)) -eq 500 ] ||
-  echo "selftest_inside: note: drained $drained + dropped $overflows != 500 flood frames"
+  vcan_note "note: drained $drained + dropped $overflows != 500 flood frames"
 
-echo "selftest_inside: kernel timestamps match candump; $overflows of 500 flood frames dropped and counted"
-echo "selftest_inside: verdict PASS"
-exit 0
+vcan_note "kernel timestamps match candump; $overflows of 500 flood frames dropped and counted"
+pass
