@@ -26,3 +26,19 @@ if(TARGET auvplan-node AND CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE
     TIMEOUT 400
     RUN_SERIAL TRUE)
 endif()
+
+# auvplan-node under kernel-level faults in the same VM: a cangen flood far
+# beyond the per-tick budget, every send refused with ENOBUFS (tc qdisc),
+# a tbf trickle, controller error frames (bus-off). Checked from candump -L,
+# /proc/PID/status and /proc/PID/stat by node_faults_check.py.
+# Host packages as above plus iproute2 (tc).
+if(TARGET auvplan-node AND CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME vcan_node_faults
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
+            ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_inside.sh $<TARGET_FILE:auvplan-node>
+            ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_scenario.json)
+  set_tests_properties(vcan_node_faults PROPERTIES
+    LABELS "vcan"
+    TIMEOUT 400
+    RUN_SERIAL TRUE)
+endif()

@@ -93,22 +93,29 @@ vmlinuz=$(ls "$kdir"/boot/vmlinuz-* 2>/dev/null | head -n1 || true)
 moddir=$(ls -d "$kdir"/lib/modules/* 2>/dev/null | head -n1 || true)
 [ -n "$moddir" ] || die "no lib/modules/* in the kernel package"
 
-# --- initramfs (rebuilt when the init script or kernel changes) ------------
+# --- initramfs (rebuilt when the init script, module list or kernel changes)
+# Loaded in this order by guest_init.sh. A module missing from the kernel
+# package is skipped (built in, or not needed by every test), except the
+# required ones. sch_tbf, sch_prio, cls_basic and em_canid are for the
+# TX-fault test (node_faults_inside.sh: tc qdiscs and a CAN-ID filter).
+modules="virtio_ring virtio virtio_pci_legacy_dev virtio_pci_modern_dev virtio_pci \
+9pnet 9pnet_virtio netfs fscache 9p can can-raw can-dev vcan \
+sch_tbf sch_prio cls_basic em_canid"
+required_modules=" can can-raw vcan "
 initrd="$vm/initrd.img"
-stamp="$(sha256sum "$here/guest_init.sh" | cut -d' ' -f1) $(basename "$moddir")"
+stamp="$(sha256sum "$here/guest_init.sh" | cut -d' ' -f1) $(basename "$moddir") $modules"
 if [ ! -f "$initrd" ] || [ "$(cat "$vm/initrd.stamp" 2>/dev/null)" != "$stamp" ]; then
   tree="$vm/initramfs.tmp"
   rm -rf "$tree" && mkdir -p "$tree/bin" "$tree/modules"
   cp "$busybox" "$tree/bin/busybox"
   cp "$here/guest_init.sh" "$tree/init" && chmod 755 "$tree/init"
   : >"$tree/modules.order"
-  for m in virtio_ring virtio virtio_pci_legacy_dev virtio_pci_modern_dev virtio_pci \
-           9pnet 9pnet_virtio netfs fscache 9p can can-raw can-dev vcan; do
+  for m in $modules; do
     f=$(find "$moddir/kernel" -name "$m.ko" -o -name "$m.ko.xz" -o -name "$m.ko.zst" \
           -o -name "$m.ko.gz" | head -n1)
     if [ -z "$f" ]; then
-      case "$m" in
-        can | can-raw | vcan) die "module $m missing from $(basename "$moddir")" ;;
+      case "$required_modules" in
+        *" $m "*) die "module $m missing from $(basename "$moddir")" ;;
       esac
       echo "run_in_qemu: $m not a module in this kernel (built in?), skipped" >&2
       continue
