@@ -1,9 +1,14 @@
 // IndexedHeap against a std::set twin: random pushes, key increases and
-// decreases, removals, pops (top + remove) and clears, with the capacity
-// often full. Keys come from a small range so that ties in k1 and in (k1, k2)
-// are common; among tied entries any may be on top.
+// decreases, removals, pops (top + remove, and pop_top) and clears, with the
+// capacity often full. Keys come from a small range so that ties in k1 and in
+// (k1, k2) are common; among tied entries any may be on top. The planner's
+// access pattern (slot / value_at / update_at, top_below) is run on heaps
+// deep enough for several 4-ary levels, with negative, signed-zero and
+// infinite keys; and the integer key encoding is checked against Key's <.
+#include <cmath>
 #include <cstdint>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <set>
 #include <tuple>
@@ -223,6 +228,129 @@ TEST(IndexedHeap, InitErrors) {
     EXPECT_EQ(heap.init(arena, 100, 50), Status::kOk);
     EXPECT_LE(arena.used(), memory.size());
   }
+}
+
+// Keys with the values the integer encoding must order like doubles:
+// negatives, -0.0 and +0.0 (equal), infinities, and many k1 ties.
+double special_value(Rng& rng) {
+  switch (rng.range(0, 9)) {
+    case 0: return -0.0;
+    case 1: return 0.0;
+    case 2: return auvplan::kInfinity;
+    case 3: return -auvplan::kInfinity;
+    case 4: return std::numeric_limits<double>::denorm_min() * rng.range(-3, 3);
+    case 5: return rng.uniform() * 1e300 - 5e299;
+    default: return static_cast<double>(rng.range(-6, 6)) * 0.5;
+  }
+}
+Key special_key(Rng& rng) { return Key{special_value(rng), special_value(rng)}; }
+
+bool same_key(const Key& a, const Key& b) { return a.k1 == b.k1 && a.k2 == b.k2; }
+
+// The planner's calls: slot() once, then value_at() and update_at() on that
+// slot; pops with pop_top(); top_below() against a probe key. Checked
+// against the twin after every operation.
+void planner_pattern(std::uint64_t seed, std::uint32_t ids, std::uint32_t capacity, int ops) {
+  SCOPED_TRACE(testing::Message() << "seed " << seed << ", ids " << ids << ", capacity "
+                                  << capacity);
+  HeapFixture fx(ids, capacity);
+  ASSERT_EQ(fx.status(), Status::kOk);
+  IndexedHeap& heap = fx.heap();
+  Twin twin;
+  Rng rng(seed);
+  for (int op = 0; op < ops; ++op) {
+    const int kind = rng.range(0, 99);
+    const auto id = static_cast<std::uint32_t>(rng.range(0, static_cast<int>(ids) - 1));
+    if (kind < 50) {  // update_at through slot(), insert when absent
+      const std::uint32_t at = heap.slot(id);
+      const bool present = twin.items.count(id) != 0;
+      ASSERT_EQ(at != IndexedHeap::kAbsent, present) << "op " << op;
+      if (present) {
+        ASSERT_EQ(heap.value_at(at), twin.items[id].second) << "op " << op;
+      }
+      const Key k = special_key(rng);
+      const double v = rng.uniform();
+      const Status st = heap.update_at(at, id, k, v);
+      if (!present && twin.items.size() == capacity) {
+        ASSERT_EQ(st, Status::kCapacityExceeded) << "op " << op;
+      } else {
+        ASSERT_EQ(st, Status::kOk) << "op " << op;
+        twin.put(id, k, v);
+      }
+    } else if (kind < 62) {
+      heap.remove(id);
+      twin.erase(id);
+    } else {  // pop_top, as the planner settles the top
+      if (twin.items.empty()) continue;
+      const IndexedHeap::Entry top = heap.top();
+      heap.pop_top();
+      twin.erase(top.id);
+    }
+    // top_below(k) is top_key() < k, also for an empty heap
+    const Key probe = special_key(rng);
+    ASSERT_EQ(heap.top_below(probe), heap.top_key() < probe) << "op " << op;
+    if (!same(heap, twin, ids, op)) return;
+  }
+  Key previous{-auvplan::kInfinity, -auvplan::kInfinity};
+  while (!heap.empty()) {
+    const Key k = heap.top_key();
+    ASSERT_FALSE(k < previous);
+    previous = k;
+    twin.erase(heap.top().id);
+    heap.pop_top();
+  }
+  EXPECT_EQ(heap.top_key().k1, auvplan::kInfinity);
+  EXPECT_TRUE(twin.items.empty());
+}
+
+TEST(IndexedHeap, PlannerPatternAgainstStdSetDeep) {
+  // 1500 queued entries: six levels of four children
+  for (std::uint64_t seed = 200; seed <= 203; ++seed) planner_pattern(seed, 2000, 1500, 6000);
+  for (std::uint64_t seed = 300; seed <= 310; ++seed) planner_pattern(seed, 80, 37, 4000);
+  planner_pattern(9, 5, 5, 500);
+}
+
+// Fills a heap and drains it by pop_top: the keys come out sorted.
+TEST(IndexedHeap, DrainIsSortedAtEverySize) {
+  Rng rng(42);
+  for (std::uint32_t n = 1; n <= 70; ++n) {
+    HeapFixture fx(n, n);
+    ASSERT_EQ(fx.status(), Status::kOk);
+    IndexedHeap& heap = fx.heap();
+    for (std::uint32_t id = 0; id < n; ++id) {
+      ASSERT_EQ(heap.push_or_update(id, special_key(rng), 0.0), Status::kOk);
+    }
+    Key previous{-auvplan::kInfinity, -auvplan::kInfinity};
+    for (std::uint32_t left = n; left > 0; --left) {
+      ASSERT_EQ(heap.size(), left);
+      const Key k = heap.top_key();
+      ASSERT_FALSE(k < previous) << "n " << n;
+      previous = k;
+      heap.pop_top();
+    }
+    EXPECT_TRUE(heap.empty());
+  }
+}
+
+// The stored integer keys order exactly like Key's operator< (signed zeros
+// equal, infinities at the ends) and decode to equal doubles.
+TEST(IndexedHeap, KeyEncodingMatchesDoubleOrder) {
+  using auvplan::heap_detail::decode;
+  using auvplan::heap_detail::encode;
+  using auvplan::heap_detail::less;
+  Rng rng(5);
+  for (int i = 0; i < 200000; ++i) {
+    const Key a = special_key(rng);
+    const Key b = rng.chance(0.2) ? a : special_key(rng);
+    ASSERT_EQ(less(encode(a), encode(b)), a < b)
+        << a.k1 << "," << a.k2 << " vs " << b.k1 << "," << b.k2;
+    const Key back = decode(encode(a));
+    ASSERT_TRUE(same_key(back, a));
+    ASSERT_FALSE(std::signbit(back.k1) && back.k1 == 0.0);  // -0.0 is stored as +0.0
+  }
+  EXPECT_FALSE(less(encode(Key{-0.0, 1.0}), encode(Key{0.0, 1.0})));
+  EXPECT_FALSE(less(encode(Key{0.0, 1.0}), encode(Key{-0.0, 1.0})));
+  EXPECT_TRUE(less(encode(Key{-0.0, 0.5}), encode(Key{0.0, 1.0})));
 }
 
 }  // namespace

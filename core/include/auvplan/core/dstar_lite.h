@@ -238,7 +238,7 @@ class DStarLite {
     const double rhs_u = top.value;
     const Cell pu = graph_->point(u);
     const Key k_new = key_at(pu, g_[u], rhs_u);
-    if (top.key < k_new) {
+    if (heap_.top_below(k_new)) {                 // top.key < k_new, on the stored integer key
       (void)heap_.update_at(0, u, k_new, rhs_u);  // already queued: cannot fail
       return;
     }
