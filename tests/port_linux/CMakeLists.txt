@@ -2,6 +2,7 @@
 # The SocketCAN data path itself is exercised by tests/vcan (under QEMU).
 add_executable(port_linux_test
   event_loop_test.cpp
+  periodic_runner_test.cpp
   monotonic_clock_test.cpp
   panic_test.cpp
   socket_can_bus_test.cpp

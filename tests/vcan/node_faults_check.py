@@ -41,6 +41,10 @@ CPU_BLOCK_MAX = 0.5
 RSS_ANON_MAX_GROWTH_KB = 16    # 4 pages: no allocation after start-up
 HWM_MAX_GROWTH_KB = 256        # VmHWM also counts file pages (code first run in the flood)
 BUSOFF_GRACE_S = 0.02          # a frame sent in the tick that reads the bus-off frame
+# Frames the node may read between two DiagnosticsRx: max_rx per tick, at
+# most one tick per timer period (+10% for candump's timestamps vs the
+# node's snapshot times, +1 tick for the interval's ends).
+RX_TICK_MARGIN = 1.1
 
 
 class Checker:
@@ -227,6 +231,32 @@ def main():
         live = [s for t, s in run1["DiagnosticsRx"] if t1 < t <= t2]
         c.check(any(s["FramesMalformed"] > before["DiagnosticsRx"][1]["FramesMalformed"] for s in live),
                 "flood: no DiagnosticsRx during the flood reports the malformed frames")
+        # The node reads at most max_rx frames per tick and ticks only on its
+        # timer, so between two DiagnosticsRx snapshots (dt apart) it read at
+        # most max_rx * (dt / tick + 1) frames, however busy the bus was.
+        # (Kernel drops are frames it did not read; FramesDropped is a part
+        # of FramesReceived.)
+        rx_series = [(t, s) for t, s in run1["DiagnosticsRx"]
+                     if before["DiagnosticsRx"][0] <= t <= t2 + 1.0]
+        max_rx = int(facts["max_rx"])
+        tick_s = int(facts["tick_ms"]) / 1000
+        rates = []
+        for (ta, sa), (tb, sb) in zip(rx_series, rx_series[1:]):
+            dt = tb - ta
+            read = (sb["FramesReceived"] - sa["FramesReceived"]) % (1 << 30)
+            bound = max_rx * (dt / tick_s * RX_TICK_MARGIN + 1)
+            if tb <= t2:
+                rates.append(read / dt)
+            c.check(read <= bound, f"flood: {read} frames read in {dt:.3f} s "
+                    f"(> {bound:.0f} = {max_rx} per {tick_s * 1000:.0f} ms tick): ticks are not bounded by the timer")
+        budget_rate = max_rx / tick_s
+        if c.check(len(rates) >= 2, f"flood: {len(rates)} DiagnosticsRx intervals in the flood"):
+            print(f"node_faults_check: flood: node read {min(rates):.0f}..{max(rates):.0f} frames/s per "
+                  f"DiagnosticsRx interval (budget {budget_rate:.0f}/s = {max_rx} per {tick_s * 1000:.0f} ms tick)")
+        cpu_flood = (int(facts["cpu_flood_ticks"]) / int(facts["clk_tck"]) /
+                     (int(facts["cpu_flood_ms"]) / 1000))
+        print(f"node_faults_check: flood: node CPU {cpu_flood * 100:.1f}% over "
+              f"{int(facts['cpu_flood_ms']) / 1000:.2f} s")
 
     # memory
     def kb(label, key):

@@ -41,8 +41,10 @@ t_start=$(date +%s%N)
 
 # Node options: a small expansion budget so that a search spans many ticks
 # (the flood hits a node that is planning); no stale timeout in the way.
-node_args=(--can "$ifname" --scenario "$scenario" --tick-ms 10 --max-expansions 200
-           --stale-ms 600000)
+tick_ms=10
+max_rx=32
+node_args=(--can "$ifname" --scenario "$scenario" --tick-ms "$tick_ms" --max-expansions 200
+           --max-rx "$max_rx" --stale-ms 600000)
 node_pid=""
 
 fact() { echo "$1=$2" >>"$facts"; }
@@ -112,6 +114,10 @@ fact cpu_idle_ms $((($(date +%s%N) - t0) / 1000000))
 mem before
 
 # 1. Flood, while the node plans a new goal G1 (37,35,3).
+fact tick_ms "$tick_ms"
+fact max_rx "$max_rx"
+c0=$(cpu)
+t0=$(date +%s%N)
 tx0=$(tx_packets)
 marker 01
 send 18A00013#258C300000000000
@@ -139,6 +145,8 @@ done
 alive "flood"
 marker 02
 fact flood_bus_frames $(($(tx_packets) - tx0))  # every frame on vcan0 in the window
+fact cpu_flood_ticks $(($(cpu) - c0))
+fact cpu_flood_ms $((($(date +%s%N) - t0) / 1000000))
 wait_plan "$nodelog" 2 200 "plan for G1 after the flood"
 sleep 0.5
 mem after_flood

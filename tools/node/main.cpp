@@ -1,7 +1,7 @@
 // auvplan-node: the planner node on a SocketCAN interface.
 //   auvplan-node --can vcan0 --scenario mission.yaml [--tick-ms 10] [--max-expansions N]
 // Loads the map and cost parameters from a scenario file, then runs
-// PlannerNode::tick() from a poll loop (CAN readable / periodic tick) until
+// PlannerNode::tick() once per tick period (timerfd; not on CAN data) until
 // SIGINT or SIGTERM. Allocates at start-up only (scenario, planner arena).
 #include <net/if.h>
 
@@ -22,6 +22,7 @@
 #include <auvplan/node/planner_node.h>
 #include <auvplan/port_linux/event_loop.h>
 #include <auvplan/port_linux/monotonic_clock.h>
+#include <auvplan/port_linux/periodic_runner.h>
 #include <auvplan/port_linux/socket_can_bus.h>
 #include <auvplan/port_linux/stderr_log.h>
 
@@ -202,8 +203,12 @@ int run(const cli::Scenario& s, const Options& o) {
     (void)node->set_position(s.start);
     node->start();
   }
+  // The loop waits on the tick timer and the stop signals only, not on the
+  // CAN socket: the node drains it by max_rx frames per tick, the kernel
+  // buffers what comes in between (overflow: RxOverruns), and socket errors
+  // (interface down) arrive through receive() as rx errors.
   port_linux::EventLoop loop;
-  const port_linux::Status ls = loop.init(bus.fd(), o.tick_ms * 1000U);
+  const port_linux::Status ls = loop.init(-1, o.tick_ms * 1000U);
   if (!ls.ok()) {
     std::fprintf(stderr, "auvplan-node: %s\n", ls.message());
     return kExitSystem;
@@ -215,27 +220,19 @@ int run(const cli::Scenario& s, const Options& o) {
                s.dims.height, s.dims.depth, bytes >> 10U, o.tick_ms, o.node.max_expansions_per_tick,
                o.node.max_rx_frames_per_tick, o.node.max_tx_frames_per_tick);
 
-  // ---- run: no allocation from here on
-  int stop_signal = 0;
-  std::uint64_t poll_errors = 0;
-  for (;;) {
-    const port_linux::Wakeup w = loop.wait();
-    if (w.error) ++poll_errors;
-    if (w.tick || w.can_readable) node->tick();
-    if (w.stop) {
-      stop_signal = w.stop_signal;
-      break;
-    }
-  }
+  // ---- run: no allocation from here on. tick() runs on the timer only
+  // (port_linux::run_periodic, docs/node.md "The daemon").
+  const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node] { node->tick(); });
   const node::NodeStats& ns = node->stats();
   std::fprintf(stderr,
                "auvplan-node: stopped by signal %d: %u ticks (%llu missed), %u frames received, "
-               "%u malformed, %u dropped, %u counter jumps, %u plans published, %u tx deferred, "
-               "%llu expansions, %llu poll errors\n",
-               stop_signal, ns.ticks, static_cast<unsigned long long>(loop.missed_ticks()),
+               "%u malformed, %u dropped, %u counter jumps, %u rx errors, %u plans published, "
+               "%u tx deferred, %u tx errors, %llu expansions, %llu poll errors\n",
+               run.stop_signal, ns.ticks, static_cast<unsigned long long>(loop.missed_ticks()),
                ns.frames_received, ns.frames_malformed, ns.frames_dropped, ns.counter_jumps,
-               ns.plans_published, ns.tx_deferred, static_cast<unsigned long long>(ns.expansions),
-               static_cast<unsigned long long>(poll_errors));
+               ns.rx_errors, ns.plans_published, ns.tx_deferred, ns.tx_errors,
+               static_cast<unsigned long long>(ns.expansions),
+               static_cast<unsigned long long>(run.poll_errors));
   return 0;
 }
 

@@ -1,0 +1,105 @@
+#include "auvplan/port_linux/periodic_runner.h"
+
+#include <signal.h>
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <vector>
+
+#include "auvplan/port_linux/monotonic_clock.h"
+
+namespace auvplan::port_linux {
+namespace {
+
+// Replays a script of wakeups; past its end it reports stop (so that a
+// broken runner cannot loop forever).
+struct ScriptedLoop {
+  std::vector<Wakeup> script;
+  std::size_t next = 0;
+  Wakeup wait() {
+    if (next < script.size()) return script[next++];
+    ++next;
+    Wakeup w;
+    w.stop = true;
+    w.stop_signal = -1;
+    return w;
+  }
+};
+
+Wakeup can_data() {
+  Wakeup w;
+  w.can_readable = true;
+  return w;
+}
+Wakeup tick(std::uint64_t periods = 1) {
+  Wakeup w;
+  w.tick = true;
+  w.ticks = periods;
+  return w;
+}
+
+// The daemon under a CAN flood: the socket is readable on almost every
+// wakeup. The node must tick once per timer period, not once per wakeup.
+TEST(PeriodicRunner, TicksOnTheTimerOnlyNotOnCanData) {
+  ScriptedLoop loop;
+  for (int period = 0; period < 10; ++period) {
+    for (int i = 0; i < 100; ++i) loop.script.push_back(can_data());
+    Wakeup t = tick();
+    t.can_readable = true;  // both at once: still one tick
+    loop.script.push_back(t);
+  }
+  Wakeup stop;
+  stop.stop = true;
+  stop.stop_signal = SIGTERM;
+  loop.script.push_back(stop);
+
+  unsigned ticks = 0;
+  const RunSummary r = run_periodic(loop, [&ticks] { ++ticks; });
+  EXPECT_EQ(ticks, 10U);
+  EXPECT_EQ(r.ticks_run, 10U);
+  EXPECT_EQ(r.wakeups, 10U * 101U + 1U);
+  EXPECT_EQ(r.stop_signal, SIGTERM);
+  EXPECT_EQ(loop.next, loop.script.size());  // stopped at the stop wakeup
+}
+
+TEST(PeriodicRunner, OverrunIsOneTickAndErrorsAreCounted) {
+  ScriptedLoop loop;
+  loop.script.push_back(tick(5));  // five periods elapsed: no catching up
+  Wakeup e;
+  e.error = true;
+  loop.script.push_back(e);
+  loop.script.push_back(Wakeup{});  // timeout / EINTR: nothing
+  Wakeup last = tick();
+  last.stop = true;  // the tick in the stopping wakeup still runs
+  last.stop_signal = SIGINT;
+  loop.script.push_back(last);
+
+  unsigned ticks = 0;
+  const RunSummary r = run_periodic(loop, [&ticks] { ++ticks; });
+  EXPECT_EQ(ticks, 2U);
+  EXPECT_EQ(r.poll_errors, 1U);
+  EXPECT_EQ(r.wakeups, 4U);
+  EXPECT_EQ(r.stop_signal, SIGINT);
+}
+
+// With the real EventLoop: ticks follow the timer, and a stop signal ends
+// the run.
+TEST(PeriodicRunner, RunsOnTheRealEventLoop) {
+  EventLoop loop;
+  ASSERT_TRUE(loop.init(-1, 2000).ok());  // 2 ms
+  const MonotonicClock clock;
+  const std::uint64_t start = clock.now_ns();
+  unsigned ticks = 0;
+  const RunSummary r = run_periodic(loop, [&ticks] {
+    if (++ticks == 10) {
+      ASSERT_EQ(raise(SIGTERM), 0);  // blocked: goes to the signalfd
+    }
+  });
+  const std::uint64_t elapsed = clock.now_ns() - start;
+  EXPECT_EQ(r.stop_signal, SIGTERM);
+  EXPECT_EQ(r.ticks_run, 10U);
+  EXPECT_GE(elapsed, 9U * 2000000U);  // the tenth tick comes 10 periods after init
+}
+
+}  // namespace
+}  // namespace auvplan::port_linux
