@@ -12,6 +12,8 @@ if(NOT GTest_FOUND)
 endif()
 include(GoogleTest)
 
+add_subdirectory(support)  # test libraries used by the folders below
+
 foreach(sub core node port_linux vcan tools paper install bench fuzz reliability)
   if(sub STREQUAL "tools" AND NOT AUVPLAN_BUILD_TOOLS)
     continue()  # tests of host programs need the programs

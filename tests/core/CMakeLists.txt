@@ -35,8 +35,10 @@ auvplan_core_test(core_indexed_heap_test indexed_heap_test.cpp)
 auvplan_core_test(core_capacity_test capacity_test.cpp)
 auvplan_core_test(core_bad_input_test bad_input_test.cpp)
 
-# Counts every heap allocation; Eigen's own check is on as well.
+# Counts every heap allocation (tests/support/counting_alloc.h replaces the
+# global allocator); Eigen's own check is on as well.
 auvplan_core_test(core_allocation_test allocation_test.cpp)
+target_link_libraries(core_allocation_test PRIVATE auvplan_test_counting_alloc)
 target_compile_definitions(core_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 
 # One executable, one CTest test per map, so that only the large maze is heavy.

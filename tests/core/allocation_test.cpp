@@ -1,12 +1,12 @@
 // "No allocation after initialisation, ever" (DESIGN section 2), checked:
-// this executable replaces every global operator new / delete and, on glibc,
-// malloc / calloc / realloc / free and the aligned allocators with counting
-// versions. The planner and its arena are built first (allocation allowed);
-// then a flag goes up and planning, map changes, replans, start moves, step
-// slicing and new goals run; the counters must not move while it is up.
+// this executable links the counting allocator (tests/support/
+// counting_alloc.h: every global operator new / delete and, on glibc or
+// under ASan, the malloc family). The planner and its arena are built first
+// (allocation allowed); then planning, map changes, replans, start moves,
+// step slicing and new goals run; the counters must not move meanwhile.
 //
-// While the flag is up nothing here may allocate either, so no gtest macro
-// runs then: outcomes are collected in plain variables and asserted after.
+// While that runs nothing here may allocate either, so no gtest macro runs
+// then: outcomes are collected in plain variables and asserted after.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -28,6 +28,7 @@ std::atomic<int> g_eigen_violations{0};
 #include <Eigen/Core>
 #include <gtest/gtest.h>
 
+#include "support/counting_alloc.h"
 #include "test_rng.h"
 
 #include <auvplan/core/arena.h>
@@ -39,122 +40,6 @@ std::atomic<int> g_eigen_violations{0};
 
 namespace {
 
-std::atomic<std::uint64_t> g_allocations{0};
-std::atomic<std::uint64_t> g_deallocations{0};
-
-void* counted_alloc(std::size_t n);
-void* counted_aligned_alloc(std::size_t n, std::size_t align);
-void counted_free(void* p) noexcept;
-
-}  // namespace
-
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)  // ASan owns malloc
-extern "C" {
-void* __libc_malloc(std::size_t size);                       // NOLINT
-void* __libc_calloc(std::size_t n, std::size_t size);        // NOLINT
-void* __libc_realloc(void* p, std::size_t size);             // NOLINT
-void __libc_free(void* p);                                   // NOLINT
-void* __libc_memalign(std::size_t align, std::size_t size);  // NOLINT
-
-void* malloc(std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void free(void* p) noexcept {
-  if (p != nullptr) g_deallocations.fetch_add(1, std::memory_order_relaxed);
-  __libc_free(p);
-}
-void* memalign(std::size_t align, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, size);
-}
-void* aligned_alloc(std::size_t align, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, size);
-}
-int posix_memalign(void** out, std::size_t align, std::size_t size) noexcept {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  void* p = __libc_memalign(align, size);
-  if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
-  return 0;
-}
-}  // extern "C"
-constexpr bool kCountsMalloc = true;
-#define AUVPLAN_TEST_RAW_ALLOC(n) __libc_malloc(n)
-#define AUVPLAN_TEST_RAW_ALIGNED(n, a) __libc_memalign(a, n)
-#define AUVPLAN_TEST_RAW_FREE(p) __libc_free(p)
-#else
-constexpr bool kCountsMalloc = false;
-#define AUVPLAN_TEST_RAW_ALLOC(n) std::malloc(n)
-#define AUVPLAN_TEST_RAW_ALIGNED(n, a) std::aligned_alloc(a, ((n) + (a)-1) / (a) * (a))
-#define AUVPLAN_TEST_RAW_FREE(p) std::free(p)
-#endif
-
-namespace {
-
-void* counted_alloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return AUVPLAN_TEST_RAW_ALLOC(n == 0 ? 1 : n);
-}
-void* counted_aligned_alloc(std::size_t n, std::size_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return AUVPLAN_TEST_RAW_ALIGNED(n == 0 ? 1 : n, align);
-}
-void counted_free(void* p) noexcept {
-  if (p == nullptr) return;
-  g_deallocations.fetch_add(1, std::memory_order_relaxed);
-  AUVPLAN_TEST_RAW_FREE(p);
-}
-void* throwing(void* p) {
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-}  // namespace
-
-// All replaceable global allocation functions (C++17).
-void* operator new(std::size_t n) { return throwing(counted_alloc(n)); }
-void* operator new[](std::size_t n) { return throwing(counted_alloc(n)); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return counted_alloc(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  return throwing(counted_aligned_alloc(n, static_cast<std::size_t>(a)));
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return throwing(counted_aligned_alloc(n, static_cast<std::size_t>(a)));
-}
-void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return counted_aligned_alloc(n, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
-  return counted_aligned_alloc(n, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept { counted_free(p); }
-void operator delete[](void* p) noexcept { counted_free(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_free(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { counted_free(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept {
-  counted_free(p);
-}
-
-namespace {
-
 using auvplan::Arena;
 using auvplan::Cell;
 using auvplan::Dims;
@@ -163,11 +48,8 @@ using auvplan::PlannerConfig;
 using auvplan::Status;
 using auvplan_test::Rng;
 
-struct Counts {
-  std::uint64_t allocations;
-  std::uint64_t deallocations;
-};
-Counts counts() { return Counts{g_allocations.load(), g_deallocations.load()}; }
+using Counts = auvplan_test::AllocCounts;
+Counts counts() { return auvplan_test::alloc_counts(); }
 
 // Everything observed with the flag up, asserted once it is down.
 struct Outcome {
@@ -298,23 +180,43 @@ void expect_clean(const Outcome& out) {
   EXPECT_GT(out.goals, 10);
 }
 
-// The counters are live: an allocation in the window would be seen.
+// The counters are live: an allocation in the window would be seen. (The
+// pointers are volatile: a new/delete or malloc/free pair whose memory is
+// never used may be left out by the compiler, C++14 [expr.new].)
 TEST(Allocation, CountersSeeAllocations) {
   const Counts a = counts();
-  auto* p = new int(3);
+  int* volatile p = new int(3);
   const Counts b = counts();
   delete p;
   const Counts c = counts();
   EXPECT_EQ(b.allocations - a.allocations, 1U);
   EXPECT_EQ(c.deallocations - b.deallocations, 1U);
-  if (kCountsMalloc) {
-    void* m = std::malloc(10);
-    const Counts d = counts();
+  // the aligned and nothrow forms too
+  struct alignas(64) Wide {
+    double v[8];
+  };
+  Wide* volatile w = new Wide();
+  int* volatile n = new (std::nothrow) int[4];
+  const Counts d = counts();
+  delete w;
+  delete[] n;
+  const Counts e = counts();
+  EXPECT_EQ(d.allocations - c.allocations, 2U);
+  EXPECT_EQ(e.deallocations - d.deallocations, 2U);
+  if (auvplan_test::alloc_counts_malloc()) {
+    void* volatile m = std::malloc(10);
+    const Counts f = counts();
     std::free(m);
-    EXPECT_EQ(d.allocations - c.allocations, 1U);
+    const Counts g = counts();
+    EXPECT_EQ(f.allocations - e.allocations, 1U);
+    EXPECT_EQ(g.deallocations - f.deallocations, 1U);
     const std::vector<double> v(100, 1.0);
-    EXPECT_GT(counts().allocations, d.allocations);
-    EXPECT_EQ(v[99], 1.0);
+    const double* volatile data = v.data();
+    EXPECT_GT(counts().allocations, g.allocations);
+    EXPECT_EQ(data[99], 1.0);
+  } else {
+    ADD_FAILURE() << "this build counts " << auvplan_test::alloc_counting_method()
+                  << ": the malloc family is not checked";
   }
   // and so is Eigen's own check
   Eigen::internal::set_is_malloc_allowed(false);

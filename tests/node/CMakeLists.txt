@@ -56,8 +56,8 @@ endif()
 # Planner task (planner_node.h) through FakeCanBus / FakeClock.
 auvplan_node_test(test_planner_node planner_node_test.cpp)
 
-# No allocation after start-up (counting operator new / malloc; own main()).
+# No allocation after start-up (tests/support/counting_alloc.h; own main()).
 add_executable(test_node_alloc node_alloc_test.cpp test_panic.cpp)
-target_link_libraries(test_node_alloc PRIVATE auvplan_node)
+target_link_libraries(test_node_alloc PRIVATE auvplan_node auvplan_test_counting_alloc)
 auvplan_warnings(test_node_alloc)
 add_test(NAME test_node_alloc COMMAND test_node_alloc)

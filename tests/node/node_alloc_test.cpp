@@ -1,5 +1,5 @@
-// No allocation after start-up: global operator new/delete and malloc & co.
-// are replaced by counting versions (glibc: forwarded to __libc_malloc), and
+// No allocation after start-up: the counting allocator (tests/support/
+// counting_alloc.h: every operator new/delete and the malloc family), and
 // 2000 ticks of PlannerNode with traffic (positions, obstacles appearing and
 // clearing, goals, commands, currents, malformed frames, a full TX queue,
 // bus-off) must not allocate once. A plain main(): the test framework would
@@ -17,68 +17,7 @@
 #include <auvplan/core/grid_planner.h>
 
 #include "node_fakes.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t align, std::size_t size);
-void __libc_free(void* p);
-}
-
-namespace {
-volatile bool g_armed = false;
-volatile unsigned long g_allocations = 0;
-void note() {
-  if (g_armed) g_allocations = g_allocations + 1;
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  note();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  note();
-  return __libc_realloc(p, size);
-}
-void free(void* p) { __libc_free(p); }
-}
-
-void* operator new(std::size_t size) {
-  note();
-  void* p = __libc_malloc(size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size) { return operator new(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  note();
-  return __libc_malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t& t) noexcept {
-  return operator new(size, t);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-  note();
-  void* p = __libc_memalign(static_cast<std::size_t>(a), size == 0 ? 1 : size);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t size, std::align_val_t a) { return operator new(size, a); }
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+#include "support/counting_alloc.h"
 
 namespace {
 
@@ -126,19 +65,26 @@ int main() {
   unsigned counters[kMessageKindCount] = {};
 
   // the hooks must see an allocation, or the test proves nothing
-  g_armed = true;
-  int* volatile probe = new int(1);
-  void* volatile raw = std::malloc(16);
-  g_armed = false;
-  delete probe;
-  std::free(raw);
-  if (g_allocations != 2) {
-    std::printf("node_alloc: FAIL: allocation hooks not active (%lu)\n", g_allocations);
-    return 1;
+  {
+    const auvplan_test::AllocationCounter probe_counter;
+    int* volatile probe = new int(1);
+    void* volatile raw = std::malloc(16);
+    const std::uint64_t seen = probe_counter.count();
+    delete probe;
+    std::free(raw);
+    const std::uint64_t freed = probe_counter.deallocations();
+    if (seen != 2 || freed != 2) {
+      std::printf(
+          "node_alloc: FAIL: allocation hooks not active (%s: %llu allocations, %llu frees)\n",
+          auvplan_test::alloc_counting_method(), static_cast<unsigned long long>(seen),
+          static_cast<unsigned long long>(freed));
+      return 1;
+    }
   }
-  g_allocations = 0;
 
-  g_armed = true;
+  std::uint64_t allocations = 0;
+  std::uint64_t frees = 0;
+  const auvplan_test::AllocationCounter counter;
   int x = 1;
   for (int t = 0; t < 2000; ++t) {
     if (t % 400 == 0) {
@@ -183,18 +129,20 @@ int main() {
     bus.clear_tx();
     clock.advance_ms(10);
   }
-  g_armed = false;
+  allocations = counter.count();
+  frees = counter.deallocations();
 
   const NodeStats& s = node.stats();
   std::printf(
-      "node_alloc: %lu allocations in 2000 ticks; %u frames, %u malformed, %u dropped, "
-      "%u plans, %llu expansions\n",
-      g_allocations, s.frames_received, s.frames_malformed, s.frames_dropped, s.plans_published,
-      static_cast<unsigned long long>(s.expansions));
+      "node_alloc: %llu allocations, %llu frees in 2000 ticks (%s); %u frames, %u malformed, "
+      "%u dropped, %u plans, %llu expansions\n",
+      static_cast<unsigned long long>(allocations), static_cast<unsigned long long>(frees),
+      auvplan_test::alloc_counting_method(), s.frames_received, s.frames_malformed,
+      s.frames_dropped, s.plans_published, static_cast<unsigned long long>(s.expansions));
   delete[] mem;
   delete[] node_mem;
-  if (g_allocations != 0) {
-    std::printf("node_alloc: FAIL: the node allocated after start-up\n");
+  if (allocations != 0 || frees != 0) {
+    std::printf("node_alloc: FAIL: the node allocated or freed after start-up\n");
     return 1;
   }
   if (s.plans_published < 5 || s.frames_malformed == 0 || s.bus_off_events != 1) {

@@ -4,12 +4,10 @@ if(NOT TARGET GTest::gtest_main)
   find_package(GTest REQUIRED)
 endif()
 
-add_library(auvplan_counting_alloc OBJECT counting_alloc.cpp)
-auvplan_warnings(auvplan_counting_alloc)
-
-add_executable(test_node_faults node_faults_test.cpp ../node/test_panic.cpp
-                                $<TARGET_OBJECTS:auvplan_counting_alloc>)
-target_link_libraries(test_node_faults PRIVATE auvplan_node GTest::gtest_main)
+# Both count allocations with tests/support/counting_alloc.h.
+add_executable(test_node_faults node_faults_test.cpp ../node/test_panic.cpp)
+target_link_libraries(test_node_faults PRIVATE auvplan_node auvplan_test_counting_alloc
+                                               GTest::gtest_main)
 auvplan_warnings(test_node_faults)
 add_test(NAME reliability_node_faults COMMAND test_node_faults)
 set_tests_properties(reliability_node_faults PROPERTIES LABELS "reliability")
@@ -17,8 +15,8 @@ set_tests_properties(reliability_node_faults PROPERTIES LABELS "reliability")
 # Soak: one million ticks by default (AUVPLAN_SOAK_TICKS to change the CTest
 # run; the binary takes --ticks N --seed S).
 set(AUVPLAN_SOAK_TICKS 1000000 CACHE STRING "ticks of the reliability_soak test")
-add_executable(test_soak soak_test.cpp ../node/test_panic.cpp $<TARGET_OBJECTS:auvplan_counting_alloc>)
-target_link_libraries(test_soak PRIVATE auvplan_node)
+add_executable(test_soak soak_test.cpp ../node/test_panic.cpp)
+target_link_libraries(test_soak PRIVATE auvplan_node auvplan_test_counting_alloc)
 auvplan_warnings(test_soak)
 foreach(seed 1 2 3)
   add_test(NAME reliability_soak_${seed} COMMAND test_soak --ticks ${AUVPLAN_SOAK_TICKS} --seed ${seed})

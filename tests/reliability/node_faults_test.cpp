@@ -10,8 +10,8 @@
 
 #include <auvplan/core/grid_planner.h>
 
-#include "counting_alloc.h"
 #include "node_rig.h"
+#include "support/counting_alloc.h"
 
 namespace auvplan_test {
 namespace {
@@ -83,6 +83,7 @@ TEST(NodeFaults, BusOffAndErrorFramesPauseSendingThenRepublish) {
   r.bus->bus_state().error_passive = false;
   tick_with_position(r, 150);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_GT(r.view.heartbeats.size(), hb_before);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
   EXPECT_EQ(r.view.complete_plans, 2U) << "the plan is sent again after recovery";
@@ -100,6 +101,7 @@ TEST(NodeFaults, RxOverflowIsCountedAndReported) {
   r.bus->bus_state().rx_overflows += 7;
   tick_with_position(r, 120);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.node->stats().rx_overruns, 507U);
   ASSERT_FALSE(r.view.diag_drops.empty());
   EXPECT_EQ(r.view.diag_drops.back().rx_overruns, 507U);
@@ -120,6 +122,7 @@ TEST(NodeFaults, TxQueueFullDefersWithoutGapsOrBacklog) {
   r.bus->tx_room = -1;
   tick_with_position(r, 200);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_GT(r.node->stats().tx_frames, sent_during);
   EXPECT_EQ(r.view.gaps, 0U);
   EXPECT_EQ(r.view.complete_plans, 2U);
@@ -138,6 +141,7 @@ TEST(NodeFaults, TxErrorsAreRetried) {
   ASSERT_TRUE(r.command(CommandType::kReplan));
   tick_with_position(r, 300);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_GE(r.node->stats().tx_errors, 40U);
   EXPECT_EQ(r.view.gaps, 0U);
   EXPECT_EQ(r.view.complete_plans, 2U);
@@ -180,6 +184,7 @@ TEST(NodeFaults, FloodFarBeyondTheBudget) {
     max_read = std::max(max_read, r.bus->receive_calls - calls);
   }
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(max_read, r.node->config().max_rx_frames_per_tick);
   EXPECT_EQ(r.bus->rx_pending(), 0U);
   const NodeStats& s = r.node->stats();
@@ -211,6 +216,7 @@ TEST(NodeFaults, DroppedDuplicatedAndReorderedFrames) {
   r.settle();
   r.tick(110);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   // the repeat, the skip, the jump forward past 8 and back to 8
   EXPECT_GE(r.node->stats().counter_jumps - jumps, 3U);
   // every message is absolute state, applied in bus order: the last one wins
@@ -231,6 +237,7 @@ TEST(NodeFaults, StalePositionThenFresh) {
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kInputStale);
   tick_with_position(r, 120);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
 }
 
@@ -246,6 +253,7 @@ TEST(NodeFaults, ClockJumpsForward) {
   EXPECT_GE(r.view.heartbeats.back().uptime_s, 3600U);
   tick_with_position(r, 120);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.view.heartbeats.size(), hb + 2U);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
 }
@@ -262,6 +270,7 @@ TEST(NodeFaults, ClockJumpsBackward) {
   r.clock.set_ns(r.clock.now_ns() - 5000000000ULL);  // 5 s back
   tick_with_position(r, 250);                        // 2.5 s of ticks
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.node->stats().clock_jumps_back, 1U);
   EXPECT_GE(r.view.heartbeats.size(), hb + 2U) << "heartbeats stopped after the jump";
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
@@ -284,6 +293,7 @@ TEST(NodeFaults, EventQueueFullDropsAndRecovers) {
     tick_with_position(r, 1);
   tick_with_position(r, 200);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.node->queued_events(), 0U);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
   ASSERT_FALSE(r.view.diag_drops.empty());
@@ -333,6 +343,7 @@ TEST(NodeFaults, PlannerQueueFullKeepsThePreviousPlan) {
     r.tick();
   }
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
   EXPECT_EQ(r.view.complete_plans, 2U);
@@ -353,6 +364,7 @@ TEST(NodeFaults, ObstacleOnTheVehicleCellIsStartBlockedUntilCleared) {
   ASSERT_TRUE(r.command(CommandType::kClear));
   tick_with_position(r, 200);
   EXPECT_EQ(alloc.count(), 0U);
+  EXPECT_EQ(alloc.deallocations(), 0U);
   EXPECT_EQ(r.last_heartbeat_state(), PlannerState::kPathValid);
 }
 

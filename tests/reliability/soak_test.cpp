@@ -19,8 +19,8 @@
 #include <auvplan/core/grid_planner.h>
 
 #include "../core/test_rng.h"
-#include "counting_alloc.h"
 #include "node_rig.h"
+#include "support/counting_alloc.h"
 
 namespace auvplan_test {
 namespace {

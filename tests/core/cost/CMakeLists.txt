@@ -29,7 +29,9 @@ auvplan_cost_test(cost_energy_test energy_test.cpp)
 auvplan_cost_test(cost_metrics_test metrics_test.cpp)
 auvplan_cost_test(cost_replan_ratio_test replan_ratio_test.cpp HEAVY)
 
-# Replaces the global allocator: its own executable. Eigen's check is on too.
+# Replaces the global allocator (tests/support/counting_alloc.h): its own
+# executable. Eigen's check is on too.
 auvplan_cost_test(cost_alloc_test cost_alloc_test.cpp HEAVY)
+target_link_libraries(cost_alloc_test PRIVATE auvplan_test_counting_alloc)
 target_compile_definitions(cost_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 auvplan_cost_test(cost_regression_test regression_test.cpp)

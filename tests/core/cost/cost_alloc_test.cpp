@@ -1,10 +1,10 @@
-// No heap after construction: every global operator new/delete variant and
-// malloc/calloc/realloc/free are counted (forwarded to glibc's __libc_*),
-// and while counting is on the planners plan, take 300 map changes,
-// current updates, vehicle moves and replans in each mode (plain, greedy,
-// lattice), in 2D and 3D, with the energy and paper models. Failures go
-// into plain variables while counting; the assertions come afterwards.
-// Built with EIGEN_RUNTIME_NO_MALLOC as well.
+// No heap after construction: the counting allocator (tests/support/
+// counting_alloc.h) counts every global operator new/delete variant and the
+// malloc family, and while it counts the planners plan, take 300 map
+// changes, current updates, vehicle moves and replans in each mode (plain,
+// greedy, lattice), in 2D and 3D, with the energy and paper models.
+// Failures go into plain variables while counting; the assertions come
+// afterwards. Built with EIGEN_RUNTIME_NO_MALLOC as well.
 #include <gtest/gtest.h>
 
 #include <cstddef>
@@ -19,87 +19,7 @@
 #include <auvplan/core/grid_planner.h>
 
 #include "cost_scenario.h"
-
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t align, std::size_t size);
-void __libc_free(void* p);
-}
-
-namespace {
-volatile bool g_counting = false;
-volatile long g_allocations = 0;
-volatile long g_frees = 0;
-
-void note_alloc() noexcept {
-  if (g_counting) g_allocations = g_allocations + 1;
-}
-void note_free(void* p) noexcept {
-  if (g_counting && p != nullptr) g_frees = g_frees + 1;
-}
-void* checked(void* p) {
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-void* alloc(std::size_t n) noexcept {
-  note_alloc();
-  return __libc_malloc(n == 0 ? 1 : n);
-}
-void* alloc_aligned(std::size_t n, std::align_val_t al) noexcept {
-  note_alloc();
-  return __libc_memalign(static_cast<std::size_t>(al), n == 0 ? 1 : n);
-}
-void release(void* p) noexcept {
-  note_free(p);
-  __libc_free(p);
-}
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  note_alloc();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  note_alloc();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) {
-  note_alloc();
-  return __libc_realloc(p, size);
-}
-void free(void* p) {
-  note_free(p);
-  __libc_free(p);
-}
-}
-
-void* operator new(std::size_t n) { return checked(alloc(n)); }
-void* operator new[](std::size_t n) { return checked(alloc(n)); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return alloc(n); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return alloc(n); }
-void* operator new(std::size_t n, std::align_val_t al) { return checked(alloc_aligned(n, al)); }
-void* operator new[](std::size_t n, std::align_val_t al) { return checked(alloc_aligned(n, al)); }
-void* operator new(std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
-  return alloc_aligned(n, al);
-}
-void* operator new[](std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
-  return alloc_aligned(n, al);
-}
-void operator delete(void* p) noexcept { release(p); }
-void operator delete[](void* p) noexcept { release(p); }
-void operator delete(void* p, std::size_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t) noexcept { release(p); }
-void operator delete(void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, const std::nothrow_t&) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { release(p); }
-void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
-void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { release(p); }
+#include "support/counting_alloc.h"
 
 namespace auvplan_test {
 namespace {
@@ -109,8 +29,8 @@ using auvplan::Status;
 using auvplan::Vec3;
 
 struct Outcome {
-  long allocations = 0;
-  long frees = 0;
+  std::uint64_t allocations = 0;
+  std::uint64_t frees = 0;
   int bad_status = 0;  ///< a call refused (not kOk / kNoPath / kGoalBlocked)
   int plans_ok = 0;
   int plans_no_path = 0;
@@ -167,11 +87,9 @@ Outcome run(auvplan::CurrentModel model, double k, std::uint64_t seed) {
     }
   };
 
-  g_allocations = 0;
-  g_frees = 0;
   Eigen::internal::set_is_malloc_allowed(false);
-  g_counting = true;
   // ---- no allocation from here ----
+  const AllocationCounter counter;
   for (int y = 0; y < cfg.dims.height; ++y) {
     for (int x = 0; x < cfg.dims.width; ++x) {
       for (int z = 0; z < cfg.dims.depth; ++z) {
@@ -225,19 +143,18 @@ Outcome run(auvplan::CurrentModel model, double k, std::uint64_t seed) {
     }
   }
   tally(planner->plan());
+  out.allocations = counter.count();
+  out.frees = counter.deallocations();
   // ---- allocation allowed again ----
-  g_counting = false;
   Eigen::internal::set_is_malloc_allowed(true);
-  out.allocations = g_allocations;
-  out.frees = g_frees;
   out.queue_high_water = planner->stats().search.queue_high_water;
   out.queue_capacity = planner->stats().search.queue_capacity;
   return out;
 }
 
 void check(const Outcome& o, const char* what) {
-  EXPECT_EQ(o.allocations, 0) << what;
-  EXPECT_EQ(o.frees, 0) << what;
+  EXPECT_EQ(o.allocations, 0U) << what;
+  EXPECT_EQ(o.frees, 0U) << what;
   EXPECT_EQ(o.bad_status, 0) << what;
   for (int i = 0; i < 16; ++i) {
     if (o.by_status[i] != 0) {
@@ -252,15 +169,21 @@ void check(const Outcome& o, const char* what) {
 }
 
 TEST(CostAlloc, CounterWorks) {
-  g_allocations = 0;
-  g_counting = true;
-  void* p = std::malloc(16);
-  int* q = new int(3);
-  g_counting = false;
-  const long counted = g_allocations;
-  delete q;
-  std::free(p);
-  EXPECT_EQ(counted, 2);
+  std::uint64_t counted = 0;
+  std::uint64_t freed = 0;
+  {
+    const AllocationCounter counter;
+    // volatile: the compiler may drop an allocation whose memory is unused
+    void* volatile p = std::malloc(16);
+    int* volatile q = new int(3);
+    counted = counter.count();
+    delete q;
+    std::free(p);
+    freed = counter.deallocations();
+  }
+  ASSERT_TRUE(alloc_counts_malloc()) << alloc_counting_method();
+  EXPECT_EQ(counted, 2U);
+  EXPECT_EQ(freed, 2U);
 }
 
 TEST(CostAlloc, NoHeapAfterInit) {

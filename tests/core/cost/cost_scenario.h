@@ -16,30 +16,17 @@
 #include <auvplan/core/grid_planner.h>
 #include <auvplan/core/status.h>
 
+#include "../test_rng.h"
 #include "reference_lattice.h"
 
 namespace auvplan_test {
 
-/// SplitMix64: the same sequence everywhere, no allocation.
-class CostRng {
+/// The tests' seeded generator (test_rng.h), plus a uniform draw in [lo, hi).
+class CostRng : public Rng {
  public:
-  explicit CostRng(std::uint64_t seed) noexcept : state_(seed) {}
-  std::uint64_t next() noexcept {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  int range(int lo, int hi) noexcept {
-    const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo + 1);
-    return static_cast<int>(lo + static_cast<std::int64_t>(next() % span));
-  }
-  double uniform() noexcept { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
+  using Rng::Rng;
+  using Rng::uniform;
   double uniform(double lo, double hi) noexcept { return lo + (hi - lo) * uniform(); }
-  bool chance(double p) noexcept { return uniform() < p; }
-
- private:
-  std::uint64_t state_;
 };
 
 /// What the per-cell field stores (mm/s), so the reference sees the same value.
