@@ -4,12 +4,22 @@
 #   2. static checks (clang-format, clang-tidy, cppcheck)
 #   3. aarch64 cross build, unit tests under qemu-user (labels vcan and heavy excluded)
 #   4. Cortex-M7 bare-metal build, code size and static RAM
-#   5. reliability (docs/reliability.md): core/node/reliability tests under
-#      ASan+UBSan, libFuzzer targets for a bounded time, static stack bounds
+#   5. reliability (docs/reliability.md): the unit tests (core, node, port,
+#      reliability, fuzz replays and the host tools with the CLI) under
+#      ASan+UBSan, the threaded CLI code (`auvplan tune`) under TSan,
+#      libFuzzer targets for a bounded time, static stack bounds.
+#      Sanitizers halt on the first report (-fno-sanitize-recover=all,
+#      halt_on_error, abort_on_error: ASan/UBSan exit by SIGABRT (134), TSan
+#      with 66, codes no test expects of the CLI). ASan/LSan and TSan also
+#      write each report to <logs>/{asan,tsan}-reports/ and any file there
+#      fails the stage, so a report from a child process (the CLI run by a
+#      tools test) fails it even if the test ignored the exit code. (UBSan
+#      reports go to stderr only: GCC's ASan+UBSan runtime ignores UBSan's
+#      log_path.)
 # Every stage runs even if an earlier one failed; the exit status is non-zero
 # if any failed. Build directories: build/, build-aarch64/, build-m7/,
-# build-asan/, build-fuzz/, build-stack/ (AUVPLAN_BUILD_PREFIX=xyz uses
-# xyz/, xyz-aarch64/, ... instead).
+# build-asan/, build-tsan/, build-fuzz/, build-stack/, logs in build-logs/
+# (AUVPLAN_BUILD_PREFIX=xyz uses xyz/, xyz-aarch64/, ... instead).
 set -uo pipefail
 
 top=$(cd "$(dirname "$0")/.." && pwd)
@@ -18,6 +28,7 @@ prefix=${AUVPLAN_BUILD_PREFIX:-build}
 jobs=${AUVPLAN_JOBS:-2}
 logs=$prefix-logs
 mkdir -p "$logs"
+logs_abs=$(cd "$logs" && pwd)  # sanitizer log_path: tests run in other directories
 
 results=()
 failed=0
@@ -68,25 +79,72 @@ stage "cortex-m7: size" m7_size
 
 # Reliability (docs/reliability.md): sanitizers, fuzzing, static stack bounds.
 # AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 15) per
-# fuzzer. Clean-clone run of this stage alone: 5.4 min on 2 cores.
+# fuzzer. Clean-clone run of this stage alone: 5.4 min on 2 cores (before the
+# tools joined the ASan build and the TSan stage was added).
 # (GCC's -Wmaybe-uninitialized misfires on <regex> under ASan)
 asan_flags="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -Wno-maybe-uninitialized"
+tsan_flags="-fsanitize=thread -fno-sanitize-recover=all -fno-omit-frame-pointer"
 fuzz_flags="-g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
+# -O1: a third of -O3's compile time, and what the sanitizer docs advise
+san_build_flags=(-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1)
 fuzz_build() {  # clang; only the libFuzzer binaries (and the libraries they need)
   CC=clang CXX=clang++ cmake -S . -B "$prefix-fuzz" -DCMAKE_BUILD_TYPE=Release -DAUVPLAN_FUZZ=ON \
     "-DCMAKE_CXX_FLAGS=$fuzz_flags" "-DCMAKE_C_FLAGS=$fuzz_flags" &&
     cmake --build "$prefix-fuzz" -j "$jobs" --target fuzzers
 }
+sanitizer_reports() {  # sanitizer_reports DIR: prints the reports written there; fails if any
+  local f n=0
+  for f in "$1"/*; do
+    [ -f "$f" ] || continue
+    n=$((n + 1))
+    echo "---- sanitizer report $f"
+    head -n 80 "$f"
+  done
+  [ "$n" -eq 0 ] || { echo "$n sanitizer report file(s) in $1"; return 1; }
+}
+# Left out under ASan, each for a reason:
+#   vcan: boots a QEMU VM (the node code it drives runs here on the fake bus)
+#   static: nm checks of release libraries (the sanitizer build has no
+#     NDEBUG, so assert() is referenced); host and aarch64 run them
+#   install: configures and builds a separate consumer project
+#   core.movingai.maze (over 2 min; core.movingai.arena runs the same code)
+#   reliability_huge_scenario (2 min: yaml-cpp reading 50 MB;
+#     reliability_bad_input runs every other bad scenario file)
+# The other heavy tests, paper_tables_check and bench_quick take < 20 s each.
 asan_ctest() {
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-    run_ctest "$prefix-asan" "$logs/ctest-asan.log" -LE "vcan|heavy|static|paper|bench|install"
+  local reports=$logs_abs/asan-reports rc
+  rm -rf "$reports" && mkdir -p "$reports"
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:log_path=$reports/asan \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
+    run_ctest "$prefix-asan" "$logs/ctest-asan.log" -LE "vcan|static|install" \
+    -E "^(core[.]movingai[.]maze|reliability_huge_scenario)$"
+  rc=$?
+  sanitizer_reports "$reports" || rc=1
+  return "$rc"
+}
+# TSan: the only code that starts threads is `auvplan tune` (a std::thread
+# pool, tools/cli/cmd_tune.cpp); core, node and port_linux have none. Only
+# the CLI and its tests are built; tools_tune runs the tuner on 2 threads.
+tsan_build() {
+  cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${san_build_flags[@]}" \
+    "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" &&
+    cmake --build "$prefix-tsan" -j "$jobs" --target auvplan tools6_test
+}
+tsan_ctest() {
+  local reports=$logs_abs/tsan-reports rc
+  rm -rf "$reports" && mkdir -p "$reports"
+  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:log_path=$reports/tsan \
+    run_ctest "$prefix-tsan" "$logs/ctest-tsan.log" -L tools -R "^tools_tune$"
+  rc=$?
+  sanitizer_reports "$reports" || rc=1
+  return "$rc"
 }
 if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
-  # -O1: a third of -O3's compile time, and what the sanitizer docs advise
-  stage "asan+ubsan: configure + build" configure_build "$prefix-asan" -DAUVPLAN_BUILD_TOOLS=OFF \
-    "-DCMAKE_CXX_FLAGS=$asan_flags" "-DCMAKE_C_FLAGS=$asan_flags" -DCMAKE_CXX_FLAGS_RELEASE=-O1 \
-    -DCMAKE_C_FLAGS_RELEASE=-O1 -DAUVPLAN_SOAK_TICKS=200000
+  stage "asan+ubsan: configure + build" configure_build "$prefix-asan" "${san_build_flags[@]}" \
+    "-DCMAKE_CXX_FLAGS=$asan_flags" "-DCMAKE_C_FLAGS=$asan_flags" -DAUVPLAN_SOAK_TICKS=200000
   stage "asan+ubsan: ctest" asan_ctest
+  stage "tsan: configure + build (cli)" tsan_build
+  stage "tsan: ctest (tune)" tsan_ctest
   stage "fuzz: configure + build (clang)" fuzz_build
   stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-15}"
   stage "stack: -fcallgraph-info check" tools/checks/check_stack.sh "$prefix-stack"
@@ -95,7 +153,8 @@ fi
 echo
 echo "=================== summary"
 printf '%s\n' "${results[@]}"
-for f in "$logs/ctest-host.log" "$logs/ctest-aarch64.log" "$logs/ctest-asan.log"; do
+for f in "$logs/ctest-host.log" "$logs/ctest-aarch64.log" "$logs/ctest-asan.log" \
+  "$logs/ctest-tsan.log"; do
   [ -f "$f" ] || continue
   line=$(grep -E 'tests passed|No tests were found' "$f" | tail -n 1)
   printf '%-9s %s\n' "$(basename "$f" .log | sed 's/ctest-//'):" "${line:-no ctest summary (see $f)}"
