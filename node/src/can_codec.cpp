@@ -19,6 +19,9 @@ static_assert(static_cast<std::int64_t>(ObstacleAction::kClear) ==
 static_assert(static_cast<std::int64_t>(CurrentScope::kUniform) ==
               dbc::kCurrentMeasurementScope.raw_max);
 static_assert(static_cast<std::int64_t>(PlannerState::kInputStale) == dbc::kHeartbeatState.raw_max);
+static_assert(static_cast<std::int64_t>(BusState::kErrorActive) ==
+              dbc::kDiagnosticsTxBusState.raw_min);
+static_assert(static_cast<std::int64_t>(BusState::kBusOff) == dbc::kDiagnosticsTxBusState.raw_max);
 static_assert(dbc::kVehiclePositionCellX.raw_max == kCanMaxCellXY);
 static_assert(dbc::kVehiclePositionCellZ.raw_max == kCanMaxCellZ);
 static_assert(std::is_trivially_copyable_v<InboundMessage>);
@@ -168,6 +171,7 @@ void put_cell(Packer& p, const CanCell& c, const SignalSpec& x, const SignalSpec
 }
 [[nodiscard]] std::int64_t as_raw(CurrentScope v) noexcept { return static_cast<std::int64_t>(v); }
 [[nodiscard]] std::int64_t as_raw(PlannerState v) noexcept { return static_cast<std::int64_t>(v); }
+[[nodiscard]] std::int64_t as_raw(BusState v) noexcept { return static_cast<std::int64_t>(v); }
 
 [[nodiscard]] std::size_t index_of(MessageKind kind) noexcept {
   const auto i = static_cast<std::size_t>(kind);
@@ -193,6 +197,7 @@ constexpr MessageInfo kMessages[kMessageKindCount] = {
     {dbc::kDiagnosticsRxId, "DiagnosticsRx"},
     {dbc::kDiagnosticsDropsId, "DiagnosticsDrops"},
     {dbc::kDiagnosticsPlannerId, "DiagnosticsPlanner"},
+    {dbc::kDiagnosticsTxId, "DiagnosticsTx"},
 };
 
 }  // namespace
@@ -303,6 +308,16 @@ EncodeStatus encode(const DiagnosticsPlannerMsg& msg, CanFrame& frame) noexcept 
   p.put_saturating(dbc::kDiagnosticsPlannerLastStepUs, msg.last_step_us);
   p.put(dbc::kDiagnosticsPlannerCounter, msg.counter);
   return p.finish(dbc::kDiagnosticsPlannerId, frame);
+}
+
+EncodeStatus encode(const DiagnosticsTxMsg& msg, CanFrame& frame) noexcept {
+  Packer p;
+  p.put_wrapping(dbc::kDiagnosticsTxTxDeferred, msg.tx_deferred);
+  p.put_wrapping(dbc::kDiagnosticsTxTxErrors, msg.tx_errors);
+  p.put(dbc::kDiagnosticsTxBusState, as_raw(msg.bus_state));
+  p.put_wrapping(dbc::kDiagnosticsTxBusOffCount, msg.bus_off_count);
+  p.put(dbc::kDiagnosticsTxCounter, msg.counter);
+  return p.finish(dbc::kDiagnosticsTxId, frame);
 }
 
 // ---- decode -------------------------------------------------------------------
@@ -512,6 +527,25 @@ DecodeStatus decode(const CanFrame& frame, DiagnosticsPlannerMsg& msg) noexcept 
   return DecodeStatus::kOk;
 }
 
+DecodeStatus decode(const CanFrame& frame, DiagnosticsTxMsg& msg) noexcept {
+  const DecodeStatus s = check_frame(frame, dbc::kDiagnosticsTxId, dbc::kDiagnosticsTxUsedBits);
+  if (s != DecodeStatus::kOk) {
+    return s;
+  }
+  Unpacker u(frame);
+  DiagnosticsTxMsg out;
+  out.tx_deferred = u.get<std::uint32_t>(dbc::kDiagnosticsTxTxDeferred);
+  out.tx_errors = u.get<std::uint32_t>(dbc::kDiagnosticsTxTxErrors);
+  out.bus_state = static_cast<BusState>(u.get<std::uint8_t>(dbc::kDiagnosticsTxBusState));
+  out.bus_off_count = u.get<std::uint32_t>(dbc::kDiagnosticsTxBusOffCount);
+  out.counter = u.get<std::uint8_t>(dbc::kDiagnosticsTxCounter);
+  if (!u.ok()) {
+    return DecodeStatus::kOutOfRange;
+  }
+  msg = out;
+  return DecodeStatus::kOk;
+}
+
 // ---- dispatch -------------------------------------------------------------------
 
 DecodeStatus decode_inbound(const CanFrame& frame, InboundMessage& out) noexcept {
@@ -585,7 +619,7 @@ std::uint32_t message_id(MessageKind kind) noexcept { return kMessages[index_of(
 const char* message_name(MessageKind kind) noexcept { return kMessages[index_of(kind)].name; }
 
 bool message_kind_from_id(std::uint32_t id, MessageKind& kind) noexcept {
-  for (std::size_t i = 0; i < kMessageKindCount; ++i) {  // 11 entries
+  for (std::size_t i = 0; i < kMessageKindCount; ++i) {  // 12 entries
     if (kMessages[i].id == id) {
       kind = static_cast<MessageKind>(i);
       return true;

@@ -27,7 +27,10 @@ constexpr MessageKind kKinds[] = {MessageKind::kCommand,
                                   MessageKind::kWaypoint,
                                   MessageKind::kDiagnosticsRx,
                                   MessageKind::kDiagnosticsDrops,
-                                  MessageKind::kDiagnosticsPlanner};
+                                  MessageKind::kDiagnosticsPlanner,
+                                  MessageKind::kDiagnosticsTx};
+constexpr unsigned kKindCount = sizeof kKinds / sizeof kKinds[0];
+static_assert(kKindCount == kMessageKindCount, "every message");
 
 CanFrame read_frame(auvplan_fuzz::Input& in) {
   CanFrame f;
@@ -35,7 +38,7 @@ CanFrame read_frame(auvplan_fuzz::Input& in) {
   if ((sel & 0x80U) != 0U) {
     f.id = in.u32();
   } else {
-    f.id = message_id(kKinds[sel % 11U]);
+    f.id = message_id(kKinds[sel % kKindCount]);
   }
   f.flags = in.u8();
   f.len = in.u8();
@@ -133,6 +136,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     round_trip<DiagnosticsRxMsg>(f);
     round_trip<DiagnosticsDropsMsg>(f);
     round_trip<DiagnosticsPlannerMsg>(f);
+    round_trip<DiagnosticsTxMsg>(f);
     MessageKind k = MessageKind::kCommand;
     if (message_kind_from_id(f.id, k)) (void)tracker.check(k, f.data[7]);
   }

@@ -230,6 +230,11 @@ class Harness {
           AUVPLAN_FUZZ_CHECK(decode(f, m) == DecodeStatus::kOk);
           break;
         }
+        case MessageKind::kDiagnosticsTx: {
+          DiagnosticsTxMsg m;
+          AUVPLAN_FUZZ_CHECK(decode(f, m) == DecodeStatus::kOk);
+          break;
+        }
         default: AUVPLAN_FUZZ_FAIL("the node sent an inbound message");
       }
     }

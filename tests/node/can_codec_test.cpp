@@ -185,6 +185,68 @@ TEST(CanCodec, OutboundRoundTrips) {
     EXPECT_EQ(out.expansions, 0xFFFFFFFFU);
     EXPECT_EQ(out.last_step_us, 16777215U);
   }
+  {
+    // counters wrap modulo 2^24, 2^16, 2^16
+    DiagnosticsTxMsg in{(1U << 24) + 9U, (1U << 16) + 4U, BusState::kBusOff, (1U << 16) + 2U, 15};
+    DiagnosticsTxMsg out;
+    ASSERT_EQ(encode(in, f), EncodeStatus::kOk);
+    EXPECT_EQ(f.id, 0x18A00026U);
+    ASSERT_EQ(decode(f, out), DecodeStatus::kOk);
+    EXPECT_EQ(out.tx_deferred, 9U);
+    EXPECT_EQ(out.tx_errors, 4U);
+    EXPECT_EQ(out.bus_state, BusState::kBusOff);
+    EXPECT_EQ(out.bus_off_count, 2U);
+    EXPECT_EQ(out.counter, 15U);
+  }
+  for (BusState s : {BusState::kErrorActive, BusState::kErrorPassive, BusState::kBusOff}) {
+    DiagnosticsTxMsg in{16777215U, 65535U, s, 65535U, 3};
+    DiagnosticsTxMsg out;
+    ASSERT_EQ(encode(in, f), EncodeStatus::kOk);
+    ASSERT_EQ(decode(f, out), DecodeStatus::kOk);
+    EXPECT_EQ(out.tx_deferred, 16777215U);
+    EXPECT_EQ(out.tx_errors, 65535U);
+    EXPECT_EQ(out.bus_state, s);
+    EXPECT_EQ(out.bus_off_count, 65535U);
+  }
+}
+
+TEST(CanCodec, DiagnosticsTxGoldenBytesAndRanges) {
+  // TxDeferred 0x030201, TxErrors 0x0504, BusState 2 (bit 41), BusOffCount 1
+  // (bit 42), Counter 7: word 0x7000060504030201.
+  DiagnosticsTxMsg in{0x030201U, 0x0504U, BusState::kBusOff, 1U, 7};
+  CanFrame f;
+  ASSERT_EQ(encode(in, f), EncodeStatus::kOk);
+  const std::uint8_t want[8] = {0x01, 0x02, 0x03, 0x04, 0x05, 0x06, 0x00, 0x70};
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(f.data[i], want[i]) << i;
+  EXPECT_EQ(f.len, 8U);
+  EXPECT_EQ(f.flags, CanFrame::kExtended);
+
+  DiagnosticsTxMsg out;
+  out.tx_deferred = 99;
+  EXPECT_EQ(decode(frame_with(0x18A00026U, 3ULL << 40), out),
+            DecodeStatus::kOutOfRange);  // BusState 3: not in the VAL_ table
+  EXPECT_EQ(decode(frame_with(0x18A00026U, 1ULL << 58), out),
+            DecodeStatus::kOutOfRange);  // reserved bits 58-59
+  EXPECT_EQ(decode(frame_with(0x18A00026U, 1ULL << 59), out), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(out.tx_deferred, 99U);  // untouched
+  EXPECT_EQ(decode(frame_with(0x18A00026U, (2ULL << 40) | (0xFULL << 60)), out), DecodeStatus::kOk);
+  EXPECT_EQ(out.bus_state, BusState::kBusOff);
+  EXPECT_EQ(out.counter, 15U);
+  EXPECT_EQ(decode(frame_with(0x18A00025U, 0), out), DecodeStatus::kWrongId);
+
+  in.bus_state = static_cast<BusState>(3);  // not a state: refused, frame untouched
+  f.id = 0x123;
+  EXPECT_EQ(encode(in, f), EncodeStatus::kOutOfRange);
+  EXPECT_EQ(f.id, 0x123U);
+  in.bus_state = BusState::kErrorActive;
+  in.counter = 16;
+  EXPECT_EQ(encode(in, f), EncodeStatus::kOutOfRange);
+
+  // outbound: never an inbound message
+  in.counter = 0;
+  ASSERT_EQ(encode(in, f), EncodeStatus::kOk);
+  InboundMessage msg;
+  EXPECT_EQ(decode_inbound(f, msg), DecodeStatus::kWrongId);
 }
 
 TEST(CanCodec, EncodeRejectsValuesThatDoNotFit) {
@@ -415,9 +477,11 @@ TEST(CanCodec, MessageIdsAndNames) {
     ASSERT_TRUE(message_kind_from_id(id, back));
     EXPECT_EQ(back, kind);
   }
-  MessageKind k;
+  MessageKind k = MessageKind::kCommand;
   EXPECT_FALSE(message_kind_from_id(0x18A000FFU, k));
   EXPECT_STREQ(message_name(MessageKind::kDiagnosticsPlanner), "DiagnosticsPlanner");
+  EXPECT_STREQ(message_name(MessageKind::kDiagnosticsTx), "DiagnosticsTx");
+  EXPECT_EQ(message_id(MessageKind::kDiagnosticsTx), 0x18A00026U);
   EXPECT_STREQ(decode_status_name(DecodeStatus::kWrongLength), "wrong_length");
 }
 

@@ -332,6 +332,20 @@ std::vector<Adapter> adapters() {
         return Signals{
             {"Expansions", m.expansions}, {"LastStepUs", m.last_step_us}, {"Counter", m.counter}};
       }));
+  v.push_back(make_adapter<DiagnosticsTxMsg>(
+      "DiagnosticsTx",
+      [](std::mt19937& r) {
+        return DiagnosticsTxMsg{uniform<std::uint32_t>(r, 0, (1 << 24) - 1),
+                                uniform<std::uint32_t>(r, 0, 0xFFFF), uniform<BusState>(r, 0, 2),
+                                uniform<std::uint32_t>(r, 0, 0xFFFF), random_counter(r)};
+      },
+      [](const DiagnosticsTxMsg& m) {
+        return Signals{{"TxDeferred", m.tx_deferred},
+                       {"TxErrors", m.tx_errors},
+                       {"BusState", static_cast<double>(m.bus_state)},
+                       {"BusOffCount", m.bus_off_count},
+                       {"Counter", m.counter}};
+      }));
   return v;
 }
 
@@ -344,7 +358,7 @@ TEST(CanDbc, ProtocolRulesHold) {
     EXPECT_EQ(msg.dlc, 8U);
     EXPECT_EQ(msg.id & 0xFFFFFF00U, 0x18A00000U);
     EXPECT_TRUE(ids.insert(msg.id).second);
-    MessageKind kind;
+    MessageKind kind = MessageKind::kCommand;
     ASSERT_TRUE(message_kind_from_id(msg.id, kind));
     EXPECT_EQ(name, message_name(kind));
     const DbcSignal* counter = msg.find("Counter");

@@ -141,6 +141,15 @@ void diagnostics(std::uint32_t rx, std::uint32_t bad, std::uint32_t dropped, std
            kv("Counter", c.counter));
 }
 
+void diagnostics_tx(std::uint32_t deferred, std::uint32_t errors, BusState state,
+                    const char* state_name, std::uint32_t bus_offs) {
+  DiagnosticsTxMsg m{deferred, errors, state, bus_offs, g_tx.next(MessageKind::kDiagnosticsTx)};
+  emit(MessageKind::kDiagnosticsTx, must_encode(m),
+       kv("TxDeferred", deferred) + ", " + kv("TxErrors", errors) + ", " +
+           ks("BusState", state_name) + ", " + kv("BusOffCount", bus_offs) + ", " +
+           kv("Counter", m.counter));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -161,5 +170,6 @@ int main(int argc, char** argv) {
   current({7, 8, 1}, -1.23F, 0.04F, -0.1F, CurrentScope::kCell, "cell");
   command(CommandType::kReplan, "replan");
   diagnostics(1234, 2, 1, 0, 3, 812, 95);
+  diagnostics_tx(481, 0, BusState::kErrorPassive, "error_passive", 1);
   return 0;
 }

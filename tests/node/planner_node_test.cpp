@@ -310,6 +310,10 @@ TEST(PlannerNode, HeartbeatAndDiagnosticsAtOneHertz) {
   EXPECT_EQ(pl.back().expansions, r.node->stats().expansions);
   EXPECT_GT(pl.back().expansions, 0U);
   EXPECT_EQ(sent<DiagnosticsDropsMsg>(r.bus, MessageKind::kDiagnosticsDrops).size(), 4U);
+  const auto txd = sent<DiagnosticsTxMsg>(r.bus, MessageKind::kDiagnosticsTx);
+  ASSERT_EQ(txd.size(), 4U);
+  EXPECT_EQ(txd.back().tx_deferred, 0U);
+  EXPECT_EQ(txd.back().bus_state, BusState::kErrorActive);
 }
 
 TEST(PlannerNode, StepTimeIsMeasuredWithTheClock) {
@@ -454,6 +458,77 @@ TEST(PlannerNode, BusOffPausesSendingAndRecoveryRepublishes) {
   const auto drops = sent<DiagnosticsDropsMsg>(r.bus, MessageKind::kDiagnosticsDrops);
   ASSERT_FALSE(drops.empty());
   EXPECT_EQ(drops.back().rx_overruns, 7U);
+}
+
+// DiagnosticsTx carries NodeStats::tx_deferred / tx_errors as they were
+// when the status was due; a refused status frame is retried (one attempt
+// per tick) with the values of its snapshot.
+TEST(PlannerNode, DiagnosticsTxReportsRefusedSendsAndSendErrors) {
+  Rig<Planner3> r(kDims3);
+  r.tick(100);        // t = 0 .. 0.99 s: the first status burst at t = 0
+  r.bus.tx_room = 0;  // TX queue full from t = 1 s: each tick one refused send
+  r.tick(20);
+  EXPECT_EQ(r.node->stats().tx_deferred, 20U);
+  r.bus.tx_room = -1;
+  r.bus.fail_sends = 3;  // then three driver errors, one per tick
+  r.tick(3);
+  EXPECT_EQ(r.node->stats().tx_errors, 3U);
+  r.tick(80);  // the pending t = 1 s status, then the t = 2 s one
+  const auto tx = sent<DiagnosticsTxMsg>(r.bus, MessageKind::kDiagnosticsTx);
+  ASSERT_EQ(tx.size(), 3U);
+  for (std::size_t i = 0; i < tx.size(); ++i) {
+    EXPECT_EQ(tx[i].counter, i);  // a refused send does not use up a counter value
+    EXPECT_EQ(tx[i].bus_state, BusState::kErrorActive);
+    EXPECT_EQ(tx[i].bus_off_count, 0U);
+  }
+  EXPECT_EQ(tx[1].tx_deferred, 0U);  // snapshot taken at t = 1 s, before the refusals
+  EXPECT_EQ(tx[1].tx_errors, 0U);
+  EXPECT_EQ(tx[2].tx_deferred, 20U);
+  EXPECT_EQ(tx[2].tx_errors, 3U);
+  // the other diagnostics go out with it, at the same rate
+  EXPECT_EQ(sent<DiagnosticsPlannerMsg>(r.bus, MessageKind::kDiagnosticsPlanner).size(), 3U);
+}
+
+TEST(PlannerNode, DiagnosticsTxReportsBusStateAndBusOffTransitions) {
+  Rig<Planner3> r(kDims3);
+  r.tick(100);  // t = 0: error-active
+  r.bus.bus_state().error_passive = true;
+  r.tick(100);                       // t = 1 s: error-passive
+  r.bus.bus_state().bus_off = true;  // still error-passive too: bus-off wins
+  r.tick(150);                       // t = 2 s and 3 s due, nothing can be sent
+  auto tx = sent<DiagnosticsTxMsg>(r.bus, MessageKind::kDiagnosticsTx);
+  ASSERT_EQ(tx.size(), 2U);
+  EXPECT_EQ(tx[0].bus_state, BusState::kErrorActive);
+  EXPECT_EQ(tx[1].bus_state, BusState::kErrorPassive);
+  EXPECT_EQ(tx[1].bus_off_count, 0U);
+  EXPECT_EQ(r.node->stats().tx_deferred, 150U);  // t = 2.00 .. 3.49 s, one per tick
+
+  r.bus.bus_state().bus_off = false;  // restarted; error-passive until "active"
+  r.tick();                           // t = 3.5 s: the pending t = 3 s snapshot goes out
+  tx = sent<DiagnosticsTxMsg>(r.bus, MessageKind::kDiagnosticsTx);
+  ASSERT_EQ(tx.size(), 3U);
+  EXPECT_EQ(tx[2].bus_state, BusState::kBusOff);
+  EXPECT_EQ(tx[2].bus_off_count, 1U);
+  EXPECT_EQ(tx[2].tx_deferred, 100U);  // refusals before the t = 3 s snapshot
+  r.tick(99);                          // t = 4 s
+  r.bus.bus_state().error_passive = false;
+  r.tick(100);  // t = 5 s
+  // A bus-off that no snapshot sees still counts.
+  r.bus.bus_state().bus_off = true;
+  r.tick();
+  r.bus.bus_state().bus_off = false;
+  r.tick(100);  // t = 6 s
+  tx = sent<DiagnosticsTxMsg>(r.bus, MessageKind::kDiagnosticsTx);
+  ASSERT_EQ(tx.size(), 6U);
+  EXPECT_EQ(tx[3].bus_state, BusState::kErrorPassive);
+  EXPECT_EQ(tx[3].bus_off_count, 1U);
+  EXPECT_EQ(tx[3].tx_deferred, 150U);
+  EXPECT_EQ(tx[4].bus_state, BusState::kErrorActive);
+  EXPECT_EQ(tx[4].bus_off_count, 1U);
+  EXPECT_EQ(tx[5].bus_state, BusState::kErrorActive);
+  EXPECT_EQ(tx[5].bus_off_count, 2U);
+  EXPECT_EQ(r.node->stats().bus_off_events, 2U);
+  for (std::size_t i = 0; i < tx.size(); ++i) EXPECT_EQ(tx[i].counter, i);
 }
 
 TEST(PlannerNode, StalePositionReportsInputStale) {

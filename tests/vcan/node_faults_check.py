@@ -71,7 +71,7 @@ def read_facts(path):
 def assemble(messages, frames):
     """What a receiver sees: plans (one per header), heartbeats, diagnostics."""
     out = {"plans": [], "Heartbeat": [], "DiagnosticsRx": [], "DiagnosticsDrops": [],
-           "DiagnosticsPlanner": [], "outbound": [], "problems": []}
+           "DiagnosticsPlanner": [], "DiagnosticsTx": [], "outbound": [], "problems": []}
     cur = None
     for t, fid, ext, data in frames:
         if not ext or not 0x18A00020 <= fid <= 0x18A0002F:
@@ -245,7 +245,7 @@ def main():
             dt = tb - ta
             read = (sb["FramesReceived"] - sa["FramesReceived"]) % (1 << 30)
             bound = max_rx * (dt / tick_s * RX_TICK_MARGIN + 1)
-            if tb <= t2:
+            if t1 <= ta and tb <= t2:  # intervals inside the flood
                 rates.append(read / dt)
             c.check(read <= bound, f"flood: {read} frames read in {dt:.3f} s "
                     f"(> {bound:.0f} = {max_rx} per {tick_s * 1000:.0f} ms tick): ticks are not bounded by the timer")
@@ -327,6 +327,26 @@ def main():
     deferred = int(facts.get("node1_tx_deferred", "-1"))
     c.check(deferred == enobufs + enobufs_tbf,
             f"node tx_deferred {deferred} != kernel drops {enobufs} + {enobufs_tbf}")
+    # The same on the bus: DiagnosticsTx.TxDeferred from the last one before
+    # the block to the last one before the tbf (a snapshot taken at least a
+    # status period after the unblock), and from there to the last one of the
+    # run (a status period after the tbf is gone). No send error, no bus-off.
+    txd = run1["DiagnosticsTx"]
+    tx_before, tx_mid = last_before(txd, t4), last_before(txd, t6)
+    tx_end = txd[-1] if txd else None
+    if c.check(None not in (tx_before, tx_mid, tx_end) and tx_mid[0] > t5 and tx_end[0] > t7,
+               "run 1: DiagnosticsTx missing before the block / after the block / after the tbf"):
+        d_block = (tx_mid[1]["TxDeferred"] - tx_before[1]["TxDeferred"]) % (1 << 24)
+        d_tbf = (tx_end[1]["TxDeferred"] - tx_mid[1]["TxDeferred"]) % (1 << 24)
+        print(f"node_faults_check: DiagnosticsTx run 1: TxDeferred {tx_before[1]['TxDeferred']} -> "
+              f"{tx_mid[1]['TxDeferred']} (+{d_block}, qdisc {enobufs}) -> {tx_end[1]['TxDeferred']} "
+              f"(+{d_tbf}, qdisc {enobufs_tbf}); exit summary {deferred}")
+        c.check(d_block == enobufs, f"DiagnosticsTx: TxDeferred +{d_block} over the block, qdisc dropped {enobufs}")
+        c.check(d_tbf == enobufs_tbf, f"DiagnosticsTx: TxDeferred +{d_tbf} over the tbf, qdisc dropped {enobufs_tbf}")
+        c.check(tx_end[1]["TxDeferred"] == deferred,
+                f"DiagnosticsTx: last TxDeferred {tx_end[1]['TxDeferred']} != exit summary {deferred}")
+    bad = [(t, s) for t, s in txd if s["TxErrors"] != 0 or s["BusState"] != 0 or s["BusOffCount"] != 0]
+    c.check(bool(txd) and not bad, f"run 1: DiagnosticsTx with send errors / not error-active / bus-off: {bad[:3]}")
 
     g_all = gaps(hb1, skip=[(t4, t5)])
     worst = max(g for g, _ in g_all)
@@ -372,6 +392,32 @@ def main():
             got = rx_end[1]["FramesReceived"] - rx_before[1]["FramesReceived"]
             c.check(got == 4, f"run 2: FramesReceived went up by {got}, expected the 4 error frames")
         c.check(int(facts.get("node2_tx_deferred", "0")) > 0, "run 2: no deferred sends during bus-off")
+        # DiagnosticsTx: error-passive after the first error frame; nothing
+        # during bus-off; the snapshot taken while bus-off (held longer than
+        # the status period) goes out first after the restart, BusOffCount 1;
+        # error-active again after CRTL_ACTIVE (the last frame of the run,
+        # a status period later); TxDeferred = the node's exit summary.
+        tx2 = run2["DiagnosticsTx"]
+        passive = [s for t, s in tx2 if e_pas < t < e_off]
+        c.check(bool(passive) and all(s["BusState"] == 1 and s["BusOffCount"] == 0 for s in passive),
+                f"error-passive: DiagnosticsTx {passive} (expected BusState 1 error_passive, BusOffCount 0)")
+        after_rst = [(t, s) for t, s in tx2 if t > e_rst]
+        if c.check(bool(after_rst), "bus-off: no DiagnosticsTx after the restart"):
+            first = after_rst[0][1]
+            c.check(first["BusState"] == 2 and first["BusOffCount"] == 1,
+                    f"bus-off: first DiagnosticsTx after the restart {first} (expected the bus-off snapshot: "
+                    "BusState 2, BusOffCount 1)")
+            last_t, last = after_rst[-1]
+            c.check(last_t > e_act + 0.05 and last["BusState"] == 0 and last["BusOffCount"] == 1,
+                    f"error-active: last DiagnosticsTx {last} at {last_t - e_act:+.3f} s from CRTL_ACTIVE "
+                    "(expected BusState 0, BusOffCount 1)")
+            d2 = int(facts.get("node2_tx_deferred", "-1"))
+            c.check(last["TxDeferred"] == d2 and last["TxErrors"] == 0,
+                    f"run 2: last DiagnosticsTx TxDeferred {last['TxDeferred']} / TxErrors {last['TxErrors']}, "
+                    f"exit summary {d2} tx deferred")
+            print(f"node_faults_check: DiagnosticsTx run 2: " + ", ".join(
+                f"{t - m[0x0A]:.2f}s state {s['BusState']} bus-offs {s['BusOffCount']} deferred {s['TxDeferred']}"
+                for t, s in tx2))
 
     print(f"node_faults_check: script {int(facts.get('script_ms', '0')) / 1000:.1f} s in the VM")
     if c.failures:

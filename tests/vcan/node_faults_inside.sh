@@ -191,7 +191,7 @@ marker 07
 unfilter
 fact enobufs_tbf "$(qdisc_drops 10:)"
 unblock
-sleep 0.5
+sleep 1.2  # one more status period: a DiagnosticsTx with the final TxDeferred
 mem end
 
 rc=0

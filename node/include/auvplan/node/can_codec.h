@@ -32,8 +32,9 @@ enum class MessageKind : std::uint8_t {
   kDiagnosticsRx,
   kDiagnosticsDrops,
   kDiagnosticsPlanner,
+  kDiagnosticsTx,
 };
-inline constexpr std::size_t kMessageKindCount = 11U;
+inline constexpr std::size_t kMessageKindCount = 12U;
 static_assert(kMessageKindCount == dbc::kMessageCount, "MessageKind must list every DBC message");
 
 enum class DecodeStatus : std::uint8_t {
@@ -84,6 +85,14 @@ enum class PlannerState : std::uint8_t {
   kStartBlocked = dbc::kHeartbeatStateStartBlocked,
   kGoalBlocked = dbc::kHeartbeatStateGoalBlocked,
   kInputStale = dbc::kHeartbeatStateInputStale,
+};
+
+/// CAN controller state as DiagnosticsTx reports it (hal::CanBusState:
+/// bus_off wins over error_passive).
+enum class BusState : std::uint8_t {
+  kErrorActive = dbc::kDiagnosticsTxBusStateErrorActive,
+  kErrorPassive = dbc::kDiagnosticsTxBusStateErrorPassive,
+  kBusOff = dbc::kDiagnosticsTxBusStateBusOff,
 };
 
 // ---- Inbound (to the planner) ----------------------------------------------
@@ -173,6 +182,15 @@ struct DiagnosticsPlannerMsg {
   std::uint8_t counter = 0;
 };
 
+/// Counters only go up; the encoder wraps them (2^24, 2^16, 2^16).
+struct DiagnosticsTxMsg {
+  std::uint32_t tx_deferred = 0;  ///< sends refused (queue full, bus-off, timeout)
+  std::uint32_t tx_errors = 0;    ///< sends that failed otherwise
+  BusState bus_state = BusState::kErrorActive;
+  std::uint32_t bus_off_count = 0;  ///< transitions into bus-off
+  std::uint8_t counter = 0;
+};
+
 // ---- Encode / decode ---------------------------------------------------------
 // encode(): fills `frame` (extended ID, DLC 8, reserved bits 0) and returns
 // kOk, or returns kOutOfRange and leaves `frame` untouched when an integer or
@@ -193,6 +211,7 @@ struct DiagnosticsPlannerMsg {
 [[nodiscard]] EncodeStatus encode(const DiagnosticsRxMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsDropsMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsPlannerMsg& msg, hal::CanFrame& frame) noexcept;
+[[nodiscard]] EncodeStatus encode(const DiagnosticsTxMsg& msg, hal::CanFrame& frame) noexcept;
 
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, CommandMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, VehiclePositionMsg& msg) noexcept;
@@ -205,6 +224,7 @@ struct DiagnosticsPlannerMsg {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsRxMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsDropsMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsPlannerMsg& msg) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsTxMsg& msg) noexcept;
 
 /// One decoded inbound frame. `kind` says which member of `msg` is valid.
 /// Trivially copyable, so it can sit in a fixed-capacity event queue.

@@ -10,7 +10,7 @@
 
 namespace auvplan::node::dbc {
 
-inline constexpr std::size_t kMessageCount = 11U;
+inline constexpr std::size_t kMessageCount = 12U;
 
 // Command (sent by MISSION): Planner command (event-driven).
 inline constexpr std::uint32_t kCommandId = 0x18A00010U;
@@ -208,5 +208,27 @@ inline constexpr SignalSpec kDiagnosticsPlannerExpansions{0U, 32U, false, 1.0, 0
 inline constexpr SignalSpec kDiagnosticsPlannerLastStepUs{32U, 24U, false, 1.0, 0.0, 0LL, 16777215LL};
 /// Rolling counter, +1 mod 16 per DiagnosticsPlanner frame.
 inline constexpr SignalSpec kDiagnosticsPlannerCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
+
+// DiagnosticsTx (sent by PLANNER): Transmit counters and controller state, 1 Hz. Counters only go
+// up and are sent modulo 2^length.
+inline constexpr std::uint32_t kDiagnosticsTxId = 0x18A00026U;
+inline constexpr std::uint8_t kDiagnosticsTxDlc = 8U;
+/// Bits covered by a signal; every other bit is reserved and must be 0.
+inline constexpr std::uint64_t kDiagnosticsTxUsedBits = 0xF3FFFFFFFFFFFFFFULL;
+/// Sends the bus refused (TX queue full / ENOBUFS, bus-off, timeout); each is retried next tick,
+/// mod 2^24. [frames]
+inline constexpr SignalSpec kDiagnosticsTxTxDeferred{0U, 24U, false, 1.0, 0.0, 0LL, 16777215LL};
+/// Sends that failed for any other reason (driver error), mod 2^16. [frames]
+inline constexpr SignalSpec kDiagnosticsTxTxErrors{24U, 16U, false, 1.0, 0.0, 0LL, 65535LL};
+/// CAN controller state when the frame's values were taken (bus-off wins over error-passive). A
+/// frame taken while bus-off is sent after the recovery.
+inline constexpr SignalSpec kDiagnosticsTxBusState{40U, 2U, false, 1.0, 0.0, 0LL, 2LL};
+inline constexpr std::int64_t kDiagnosticsTxBusStateErrorActive = 0;
+inline constexpr std::int64_t kDiagnosticsTxBusStateErrorPassive = 1;
+inline constexpr std::int64_t kDiagnosticsTxBusStateBusOff = 2;
+/// Transitions into bus-off since start, mod 2^16.
+inline constexpr SignalSpec kDiagnosticsTxBusOffCount{42U, 16U, false, 1.0, 0.0, 0LL, 65535LL};
+/// Rolling counter, +1 mod 16 per DiagnosticsTx frame.
+inline constexpr SignalSpec kDiagnosticsTxCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
 
 }  // namespace auvplan::node::dbc

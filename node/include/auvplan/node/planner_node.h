@@ -17,7 +17,7 @@
 //   4. step the planner by max_expansions_per_tick when something changed
 //      and no box is half applied;
 //   5. send at most max_tx_frames_per_tick frames: due status frames first
-//      (Heartbeat + 3 Diagnostics at status_period_ns), then the plan being
+//      (Heartbeat + 4 Diagnostics at status_period_ns), then the plan being
 //      published (header, then waypoints 0..n-1). A refused send keeps the
 //      cursor (and the rolling counter) for the next tick: nothing is skipped.
 //
@@ -618,7 +618,14 @@ class PlannerNode {
   }
 
   // ---- 5. transmit ----------------------------------------------------------------
-  enum StatusSlot : std::uint8_t { kSlotHeartbeat, kSlotRx, kSlotDrops, kSlotPlanner, kSlotCount };
+  enum StatusSlot : std::uint8_t {
+    kSlotHeartbeat,
+    kSlotRx,
+    kSlotDrops,
+    kSlotPlanner,
+    kSlotTx,
+    kSlotCount
+  };
 
   void transmit(std::uint64_t now) noexcept {
     if (now >= next_status_ns_) {
@@ -676,7 +683,8 @@ class PlannerNode {
       case kSlotHeartbeat: return send_msg(hb_, MessageKind::kHeartbeat);
       case kSlotRx: return send_msg(diag_rx_, MessageKind::kDiagnosticsRx);
       case kSlotDrops: return send_msg(diag_drops_, MessageKind::kDiagnosticsDrops);
-      default: return send_msg(diag_planner_, MessageKind::kDiagnosticsPlanner);
+      case kSlotPlanner: return send_msg(diag_planner_, MessageKind::kDiagnosticsPlanner);
+      default: return send_msg(diag_tx_, MessageKind::kDiagnosticsTx);
     }
   }
 
@@ -691,6 +699,12 @@ class PlannerNode {
     diag_drops_.counter_jumps = stats_.counter_jumps;
     diag_planner_.expansions = static_cast<std::uint32_t>(stats_.expansions & 0xFFFFFFFFULL);
     diag_planner_.last_step_us = stats_.last_step_us;
+    diag_tx_.tx_deferred = stats_.tx_deferred;
+    diag_tx_.tx_errors = stats_.tx_errors;
+    diag_tx_.bus_state = last_bus_.bus_off         ? BusState::kBusOff
+                         : last_bus_.error_passive ? BusState::kErrorPassive
+                                                   : BusState::kErrorActive;
+    diag_tx_.bus_off_count = stats_.bus_off_events;
     for (bool& r : status_ready_) r = true;
   }
 
@@ -747,6 +761,7 @@ class PlannerNode {
   DiagnosticsRxMsg diag_rx_;
   DiagnosticsDropsMsg diag_drops_;
   DiagnosticsPlannerMsg diag_planner_;
+  DiagnosticsTxMsg diag_tx_;
   bool status_ready_[kSlotCount] = {};
 
   // plan publication: a copy of the path, the next frame (-1 = header)
