@@ -37,6 +37,9 @@ for i in range(11):
     put("can_decode", "zero_%02d" % i, frame(i))
     put("can_decode", "rand_%02d" % i, frame(i, data=bytes(rng.randrange(256) for _ in range(8))))
 put("can_decode", "mixed", b"".join(frame(i % 11, data=bytes([i] * 8)) for i in range(40)))
+# DiagnosticsTx (index 11) came later; appended so the seeds above keep their bytes
+put("can_decode", "zero_11", frame(11))
+put("can_decode", "diag_tx_11", frame(11, data=bytes.fromhex("E101000000050000")))
 put("can_decode", "flags", frame(1, flags=0) + frame(2, flags=3) + frame(3, flags=5) + frame(4, length=7))
 put("can_decode", "foreign", bytes([0x80]) + struct.pack("<I", 0x123) + bytes([1, 8]) + bytes(8))
 

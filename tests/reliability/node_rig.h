@@ -93,6 +93,11 @@ struct BusView {
         if (decode(f, m) != DecodeStatus::kOk) ++undecodable;
         break;
       }
+      case MessageKind::kDiagnosticsTx: {
+        DiagnosticsTxMsg m;
+        if (decode(f, m) != DecodeStatus::kOk) ++undecodable;
+        break;
+      }
       case MessageKind::kPlanHeader: {
         PlanHeaderMsg m;
         if (decode(f, m) != DecodeStatus::kOk) {

@@ -66,7 +66,7 @@ class Soak {
     if (allocations_ != 0U) fail("allocations after start-up: " + std::to_string(allocations_));
     if (rig_.view.gaps != 0U) fail("waypoint gaps on the bus: " + std::to_string(rig_.view.gaps));
     if (rig_.view.undecodable != 0U) {
-      fail("undecodable frames sent, first ID 0x" +
+      fail("undecodable frames sent, first ID " +
            std::to_string(rig_.view.first_undecodable_id & 0x7FFFFFFFU));
     }
     return failures_ == 0;
