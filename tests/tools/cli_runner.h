@@ -58,8 +58,9 @@ inline Outcome run_cli(const std::vector<std::string>& args, long limit_kib = 0)
   std::string cmd;
   if (limit_kib > 0) {
 #if defined(__SANITIZE_ADDRESS__)
-    cmd = "ASAN_OPTIONS=max_allocation_size_mb=" + std::to_string(limit_kib / 1024) +
-          ":allocator_may_return_null=0 ";
+    // appended to the stage's options (its report directory, abort_on_error)
+    cmd = "ASAN_OPTIONS=\"${ASAN_OPTIONS:-}:max_allocation_size_mb=" +
+          std::to_string(limit_kib / 1024) + ":allocator_may_return_null=0\" ";
 #else
     cmd = "ulimit -v " + std::to_string(limit_kib) + " && exec ";
 #endif
