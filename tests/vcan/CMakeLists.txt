@@ -1,44 +1,35 @@
-# SocketCAN end to end: boots a Debian kernel with vcan under QEMU and runs
-# auvplan-can-selftest against vcan0 there (docs/vcan_testing.md).
-# Needs qemu-system-x86, busybox-static, cpio, can-utils and the Debian
-# archive (first run only: the kernel .deb is cached in the build tree).
-if(TARGET auvplan-can-selftest AND CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux"
-   AND NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME vcan_selftest
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/selftest_inside.sh $<TARGET_FILE:auvplan-can-selftest>)
-  set_tests_properties(vcan_selftest PROPERTIES
-    LABELS "vcan"
-    TIMEOUT 400
-    RUN_SERIAL TRUE)
+# SocketCAN end to end: each test boots a Debian kernel with vcan under QEMU
+# (tests/vcan/run_in_qemu.sh) and runs one script inside (docs/vcan_testing.md).
+# Host packages: qemu-system-x86, busybox-static, cpio, can-utils, iproute2
+# (tc), python3-can (for /usr/bin/python3) and the Debian archive (first run
+# only: the kernel .deb is cached in the build tree).
+if(NOT (CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CROSSCOMPILING))
+  return()
 endif()
 
-# auvplan-node end to end on vcan0 inside the same VM: driven with cansend
-# and a python-can client, checked from candump -L with the DBC.
-# Host packages as above plus python3-can (for /usr/bin/python3).
-if(TARGET auvplan-node AND CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME vcan_node_e2e
+# auvplan_vcan_test(NAME TARGET SCRIPT [ARGS...]): SCRIPT runs in the VM with
+# the target's binary and ARGS; label vcan, one VM at a time.
+function(auvplan_vcan_test name target script)
+  if(NOT TARGET ${target})
+    return()
+  endif()
+  add_test(NAME ${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_inside.sh $<TARGET_FILE:auvplan-node>
-            ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json)
-  set_tests_properties(vcan_node_e2e PROPERTIES
-    LABELS "vcan"
-    TIMEOUT 400
-    RUN_SERIAL TRUE)
-endif()
+            ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:${target}> ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "vcan" TIMEOUT 400 RUN_SERIAL TRUE)
+endfunction()
 
-# auvplan-node under kernel-level faults in the same VM: a cangen flood far
-# beyond the per-tick budget, every send refused with ENOBUFS (tc qdisc),
-# a tbf trickle, controller error frames (bus-off). Checked from candump -L,
+# SocketCanBus against vcan0: filters, kernel timestamps, error frames, drops.
+auvplan_vcan_test(vcan_selftest auvplan-can-selftest selftest_inside.sh)
+
+# auvplan-node end to end: driven with cansend and a python-can client,
+# checked from candump -L with the DBC.
+auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json)
+
+# auvplan-node under kernel-level faults: a cangen flood far beyond the
+# per-tick budget, every send refused with ENOBUFS (tc qdisc), a tbf
+# trickle, controller error frames (bus-off). Checked from candump -L,
 # /proc/PID/status and /proc/PID/stat by node_faults_check.py.
-# Host packages as above plus iproute2 (tc).
-if(TARGET auvplan-node AND CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CROSSCOMPILING)
-  add_test(NAME vcan_node_faults
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
-            ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_inside.sh $<TARGET_FILE:auvplan-node>
-            ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_scenario.json)
-  set_tests_properties(vcan_node_faults PROPERTIES
-    LABELS "vcan"
-    TIMEOUT 400
-    RUN_SERIAL TRUE)
-endif()
+auvplan_vcan_test(vcan_node_faults auvplan-node node_faults_inside.sh
+  ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_scenario.json)
