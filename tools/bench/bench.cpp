@@ -3,6 +3,7 @@
 // times, memory and queue high-water; a scaling curve. See
 // docs/performance.md for what each figure means and how to reproduce it.
 #include "bench.h"
+#include "bench_rng.h"
 
 #include <algorithm>
 #include <chrono>
@@ -27,26 +28,8 @@
 namespace auvplan::bench {
 namespace {
 
-constexpr std::uint64_t kSeed = 20240611U;
-
-// SplitMix64: the same map on every platform and standard library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-  std::int32_t below(std::int32_t n) {
-    return static_cast<std::int32_t>(next() % static_cast<std::uint64_t>(n));
-  }
-
- private:
-  std::uint64_t state_;
-};
+using auvplan::bench::kSeed;
+using auvplan::bench::Rng;
 
 double now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

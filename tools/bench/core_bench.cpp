@@ -19,6 +19,8 @@
 #include <auvplan/core/arena.h>
 #include <auvplan/core/grid_planner.h>
 
+#include "bench_rng.h"
+
 namespace {
 
 using auvplan::Arena;
@@ -28,24 +30,9 @@ using auvplan::GridPlanner;
 using auvplan::PlannerConfig;
 using auvplan::Status;
 
-constexpr std::uint64_t kSeed = 20240611U;
+using auvplan::bench::kSeed;
+using auvplan::bench::Rng;
 constexpr double kDensity = 0.20;
-
-// SplitMix64: the same map on every platform and standard library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30U)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27U)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31U);
-  }
-  double uniform() { return static_cast<double>(next() >> 11U) * 0x1.0p-53; }
-
- private:
-  std::uint64_t state_;
-};
 
 template <int kDim>
 struct Setup {
