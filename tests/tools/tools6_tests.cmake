@@ -14,16 +14,13 @@ foreach(suite Movingai Export Plot CurrentImport CurrentImportHostile CurrentFil
 endforeach()
 
 # The NetCDF classic header check (tools/cli/netcdf_header_check.h) on its
-# own; with libnetcdf (pkg-config) it also opens what the check accepts.
+# own; with libnetcdf (found once, in tools/cli/tools6.cmake) it also opens
+# what the check accepts.
 add_executable(netcdf_check_test netcdf_header_check_test.cpp)
 target_link_libraries(netcdf_check_test PRIVATE auvplan_scenario GTest::gtest_main)
 target_compile_definitions(netcdf_check_test PRIVATE AUVPLAN_CLI="$<TARGET_FILE:auvplan>")
-find_package(PkgConfig QUIET)
-if(PKG_CONFIG_FOUND)
-  pkg_check_modules(NETCDF_TEST QUIET IMPORTED_TARGET netcdf)
-endif()
-if(NETCDF_TEST_FOUND)
-  target_link_libraries(netcdf_check_test PRIVATE PkgConfig::NETCDF_TEST)
+if(TARGET PkgConfig::NETCDF)
+  target_link_libraries(netcdf_check_test PRIVATE PkgConfig::NETCDF)
   target_compile_definitions(netcdf_check_test PRIVATE AUVPLAN_TEST_HAVE_NETCDF=1)
 endif()
 auvplan_warnings(netcdf_check_test)

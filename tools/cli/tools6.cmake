@@ -3,7 +3,8 @@
 # says so and exits 3), threads for `tune`, and the plot script's location.
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
-  pkg_check_modules(NETCDF QUIET IMPORTED_TARGET netcdf)
+  # GLOBAL: tests/tools links the same target (netcdf_check_test)
+  pkg_check_modules(NETCDF QUIET IMPORTED_TARGET GLOBAL netcdf)
 endif()
 if(NETCDF_FOUND)
   target_link_libraries(auvplan_scenario PRIVATE PkgConfig::NETCDF)
