@@ -11,6 +11,7 @@ if(NOT GTest_FOUND)
   include(AuvplanGTestFromSource)
 endif()
 include(GoogleTest)
+include(AuvplanTestSuites)  # auvplan_gtest_filter, auvplan_gtest_add
 
 add_subdirectory(support)  # test libraries used by the folders below
 

@@ -128,7 +128,7 @@ asan_ctest() {
 tsan_build() {
   cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${san_build_flags[@]}" \
     "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" &&
-    cmake --build "$prefix-tsan" -j "$jobs" --target auvplan tools6_test
+    cmake --build "$prefix-tsan" -j "$jobs" --target auvplan tools_test
 }
 tsan_ctest() {
   local reports=$logs_abs/tsan-reports rc

@@ -1,7 +1,11 @@
-# Core planner tests. Each file is its own executable (the allocation test
-# must be: it replaces the global allocator). Labels: every test here has
-# "core"; the slow ones also "heavy", so that the qemu-user cross run can
-# leave them out with `ctest -LE heavy`.
+# Core planner tests. One executable, core_test, holds every test file here
+# except the allocation test (it replaces the global allocator, so it is its
+# own executable); CTest sees one test per GoogleTest test, "core.Suite.Name".
+# Labels: every test here has "core"; the slow ones also "heavy", so that the
+# qemu-user cross run can leave them out with `ctest -LE heavy`.
+#
+#   auvplan_core_test(NAME FILE... [HEAVY])   adds FILE... to core_test
+#     (NAME is only a label for the reader); HEAVY labels its suites heavy.
 
 # Moving AI benchmark data, read at run time. AUVPLAN_MOVINGAI_DIR in the
 # environment overrides this; the tests skip when neither exists.
@@ -9,25 +13,41 @@ get_filename_component(AUVPLAN_MOVINGAI_DEFAULT_DIR
   ${CMAKE_SOURCE_DIR}/../shared/data/movingai ABSOLUTE)
 
 function(auvplan_core_test_exe name)
-  add_executable(${name} ${ARGN} test_panic.cpp)
+  add_executable(${name} ${ARGN} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/test_panic.cpp)
   target_link_libraries(${name} PRIVATE auvplan::core GTest::gtest_main)
   auvplan_warnings(${name})
 endfunction()
 
+auvplan_core_test_exe(core_test)
+target_compile_definitions(core_test PRIVATE
+  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MOVINGAI_DEFAULT_DIR}")
+set_property(DIRECTORY PROPERTY AUVPLAN_CORE_HEAVY_FILTER "")
+
 function(auvplan_core_test name)
   cmake_parse_arguments(arg "HEAVY" "" "" ${ARGN})
-  auvplan_core_test_exe(${name} ${arg_UNPARSED_ARGUMENTS})
-  set(labels core)
+  target_sources(core_test PRIVATE ${arg_UNPARSED_ARGUMENTS})
   if(arg_HEAVY)
-    list(APPEND labels heavy)
+    auvplan_gtest_filter(filter ${arg_UNPARSED_ARGUMENTS})
+    set_property(DIRECTORY ${CMAKE_CURRENT_FUNCTION_LIST_DIR} APPEND_STRING
+      PROPERTY AUVPLAN_CORE_HEAVY_FILTER ":${filter}")
   endif()
-  # POST_BUILD discovery (the default): PRE_TEST breaks on re-configure
-  # with CMake 3.25; cross builds run the listing under the emulator.
-  gtest_discover_tests(${name}
-    TEST_PREFIX "core."
-    DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${labels}")
 endfunction()
+
+# Runs at the end of this directory, once every file is in core_test.
+# POST_BUILD discovery (the default): PRE_TEST breaks on re-configure with
+# CMake 3.25; cross builds run the listing under the emulator. The Moving AI
+# tests are added below, one CTest test per map.
+function(auvplan_core_discover)
+  get_property(heavy DIRECTORY PROPERTY AUVPLAN_CORE_HEAVY_FILTER)
+  gtest_discover_tests(core_test TEST_PREFIX "core." DISCOVERY_TIMEOUT 60
+    TEST_FILTER "-MovingAi.*${heavy}" PROPERTIES LABELS "core")
+  if(heavy)
+    string(SUBSTRING "${heavy}" 1 -1 heavy)
+    gtest_discover_tests(core_test TEST_PREFIX "core." DISCOVERY_TIMEOUT 60
+      TEST_FILTER "${heavy}" PROPERTIES LABELS "core;heavy")
+  endif()
+endfunction()
+cmake_language(DEFER CALL auvplan_core_discover)
 
 auvplan_core_test(core_planner_random_test planner_random_test.cpp)
 auvplan_core_test(core_free_space_test free_space_test.cpp)
@@ -36,19 +56,19 @@ auvplan_core_test(core_capacity_test capacity_test.cpp)
 auvplan_core_test(core_bad_input_test bad_input_test.cpp)
 
 # Counts every heap allocation (tests/support/counting_alloc.h replaces the
-# global allocator); Eigen's own check is on as well.
-auvplan_core_test(core_allocation_test allocation_test.cpp)
+# global allocator); Eigen's own check is on as well. Its own executable.
+auvplan_core_test_exe(core_allocation_test allocation_test.cpp)
 target_link_libraries(core_allocation_test PRIVATE auvplan_test_counting_alloc)
 target_compile_definitions(core_allocation_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+gtest_discover_tests(core_allocation_test TEST_PREFIX "core." DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "core")
 
-# One executable, one CTest test per map, so that only the large maze is heavy.
-auvplan_core_test_exe(core_movingai_test movingai_test.cpp)
-target_compile_definitions(core_movingai_test PRIVATE
-  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MOVINGAI_DEFAULT_DIR}")
+# One CTest test per map, so that only the large maze is heavy.
+target_sources(core_test PRIVATE movingai_test.cpp)
 foreach(map Arena Maze)
   string(TOLOWER ${map} lower)
   add_test(NAME core.movingai.${lower}
-    COMMAND core_movingai_test --gtest_filter=MovingAi.${map})
+    COMMAND core_test --gtest_filter=MovingAi.${map})
   set_tests_properties(core.movingai.${lower} PROPERTIES
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()

@@ -8,12 +8,18 @@ set(AUVPLAN_DBC_FILE ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/can/auvplan.dbc)
 get_filename_component(AUVPLAN_DBC_FILE ${AUVPLAN_DBC_FILE} ABSOLUTE)
 get_filename_component(_auvplan_root ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
+# One executable, node_test, for the GoogleTest files; each file is one
+# CTest test NAME running the file's suites (auvplan_gtest_filter).
+#   auvplan_node_test(NAME FILE...)
+add_executable(node_test test_panic.cpp)
+target_link_libraries(node_test PRIVATE auvplan_node GTest::gtest_main)
+target_compile_definitions(node_test PRIVATE AUVPLAN_DBC_FILE="${AUVPLAN_DBC_FILE}")
+auvplan_warnings(node_test)
+
 function(auvplan_node_test name)
-  add_executable(${name} ${ARGN} test_panic.cpp)
-  target_link_libraries(${name} PRIVATE auvplan_node GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE AUVPLAN_DBC_FILE="${AUVPLAN_DBC_FILE}")
-  auvplan_warnings(${name})
-  add_test(NAME ${name} COMMAND ${name})
+  target_sources(node_test PRIVATE ${ARGN})
+  auvplan_gtest_filter(filter ${ARGN})
+  auvplan_gtest_add(node_test ${name} "${filter}")
 endfunction()
 
 auvplan_node_test(test_can_codec can_codec_test.cpp)

@@ -1,21 +1,45 @@
-# Tests of the `auvplan` host program: golden runs of the bundled scenarios
-# and a table of broken inputs. Both drive the real binary; the golden test
-# also links the scenario library to re-check the runs independently.
+# Tests of the `auvplan` host program, in one executable, tools_test: golden
+# runs of the bundled scenarios and a table of broken inputs (both drive the
+# real binary; the golden test also links the scenario library to re-check
+# the runs independently), the tool subcommands (plot, export, current
+# import, movingai, tune; data in data6/, fixtures made in the tests) and the
+# NetCDF classic header check (with libnetcdf, found once in
+# tools/cli/tools6.cmake, it also opens what the check accepts).
 if(NOT TARGET auvplan)
   return()
 endif()
 
-add_executable(tools_cli_test golden_test.cpp bad_input_test.cpp)
-target_link_libraries(tools_cli_test PRIVATE auvplan_scenario auvplan_port_linux GTest::gtest_main)
-target_compile_definitions(tools_cli_test PRIVATE
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(tools_test golden_test.cpp bad_input_test.cpp tools6_test.cpp
+  current_import_test.cpp tune_test.cpp netcdf_header_check_test.cpp)
+target_link_libraries(tools_test PRIVATE auvplan_scenario auvplan_port_linux GTest::gtest_main
+                                         nlohmann_json::nlohmann_json)
+target_compile_definitions(tools_test PRIVATE
   AUVPLAN_CLI="$<TARGET_FILE:auvplan>"
   AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-auvplan_warnings(tools_cli_test)
-add_dependencies(tools_cli_test auvplan)
+if(TARGET PkgConfig::NETCDF)
+  target_link_libraries(tools_test PRIVATE PkgConfig::NETCDF)
+  target_compile_definitions(tools_test PRIVATE AUVPLAN_TEST_HAVE_NETCDF=1)
+endif()
+auvplan_warnings(tools_test)
+add_dependencies(tools_test auvplan)
 
-add_test(NAME tools_cli_golden COMMAND tools_cli_test --gtest_filter=CliGolden.*)
-add_test(NAME tools_cli_errors COMMAND tools_cli_test --gtest_filter=-CliGolden.*)
-set_tests_properties(tools_cli_golden tools_cli_errors PROPERTIES LABELS "tools" TIMEOUT 120)
+# auvplan_tools_test(NAME FILTER [TIMEOUT])
+function(auvplan_tools_test name filter)
+  set(timeout 60)
+  if(ARGC GREATER 2)
+    set(timeout ${ARGV2})
+  endif()
+  auvplan_gtest_add(tools_test ${name} "${filter}")
+  set_tests_properties(${name} PROPERTIES LABELS "tools" TIMEOUT ${timeout})
+endfunction()
 
-# issue 6: plot, export, current import, movingai, tune (tests/tools/tools6_test.cpp ...)
-include(tools6_tests.cmake)
+auvplan_tools_test(tools_cli_golden "CliGolden.*" 120)
+auvplan_gtest_filter(_cli_errors bad_input_test.cpp)
+auvplan_tools_test(tools_cli_errors "${_cli_errors}" 120)
+foreach(suite Movingai Export Plot CurrentImport CurrentImportHostile CurrentFile Tune)
+  string(TOLOWER ${suite} lower)
+  auvplan_tools_test(tools_${lower} "${suite}.*")
+endforeach()
+auvplan_gtest_filter(_netcdf_check netcdf_header_check_test.cpp)
+auvplan_tools_test(tools_netcdfcheck "${_netcdf_check}" 120)

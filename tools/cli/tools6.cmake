@@ -3,7 +3,7 @@
 # says so and exits 3), threads for `tune`, and the plot script's location.
 find_package(PkgConfig QUIET)
 if(PKG_CONFIG_FOUND)
-  # GLOBAL: tests/tools links the same target (netcdf_check_test)
+  # GLOBAL: tests/tools links the same target (tools_test)
   pkg_check_modules(NETCDF QUIET IMPORTED_TARGET GLOBAL netcdf)
 endif()
 if(NETCDF_FOUND)

@@ -1,15 +1,29 @@
 # Cost-model tests: the lattice and plain planners against an independent
 # reference (reference_lattice.h), the distance field, the energy model,
-# the path metrics, allocation freedom and replan efficiency. Each file is
-# its own executable; every test is labelled "cost", the slow ones "heavy"
-# as well (the qemu-user cross run leaves those out with -LE heavy).
+# the path metrics, allocation freedom and replan efficiency. One executable,
+# cost_test, holds every file except the allocation test (its own: it
+# replaces the global allocator); each file is one CTest test "cost.NAME"
+# that runs the file's suites (auvplan_gtest_filter). Every test is labelled
+# "cost", the slow ones "heavy" as well (the qemu-user cross run leaves those
+# out with -LE heavy).
+#
+#   auvplan_cost_test(NAME FILE... [HEAVY] [FILTER F] [ARGS A...])
+#     adds FILE... to cost_test and the CTest test cost.NAME; FILTER replaces
+#     the --gtest_filter derived from the files.
+
+add_executable(cost_test cost_test_panic.cpp)
+target_link_libraries(cost_test PRIVATE auvplan::core GTest::gtest_main)
+auvplan_warnings(cost_test)
 
 function(auvplan_cost_test name)
-  cmake_parse_arguments(arg "HEAVY" "" "ARGS" ${ARGN})
-  add_executable(${name} ${arg_UNPARSED_ARGUMENTS} cost_test_panic.cpp)
-  target_link_libraries(${name} PRIVATE auvplan::core GTest::gtest_main)
-  auvplan_warnings(${name})
-  add_test(NAME cost.${name} COMMAND ${name} ${arg_ARGS})
+  cmake_parse_arguments(arg "HEAVY" "FILTER" "ARGS" ${ARGN})
+  target_sources(cost_test PRIVATE ${arg_UNPARSED_ARGUMENTS})
+  if(arg_FILTER)
+    set(filter "${arg_FILTER}")
+  else()
+    auvplan_gtest_filter(filter ${arg_UNPARSED_ARGUMENTS})
+  endif()
+  auvplan_gtest_add(cost_test cost.${name} "${filter}" ${arg_ARGS})
   if(arg_HEAVY)
     set_tests_properties(cost.${name} PROPERTIES LABELS "cost;heavy")
   else()
@@ -19,19 +33,22 @@ endfunction()
 
 # The full random families are heavy; a smoke slice of them is not.
 auvplan_cost_test(cost_lattice_random_test lattice_random_test.cpp HEAVY
-  ARGS --gtest_filter=-*Smoke*)
-add_test(NAME cost.cost_lattice_random_smoke
-  COMMAND cost_lattice_random_test --gtest_filter=*Smoke*)
+  FILTER "CostLatticeRandom.*")
+auvplan_gtest_add(cost_test cost.cost_lattice_random_smoke "CostLatticeRandomSmoke.*")
 set_tests_properties(cost.cost_lattice_random_smoke PROPERTIES LABELS "cost")
 auvplan_cost_test(cost_greedy_test greedy_test.cpp)
 auvplan_cost_test(cost_distance_field_test distance_field_test.cpp)
 auvplan_cost_test(cost_energy_test energy_test.cpp)
 auvplan_cost_test(cost_metrics_test metrics_test.cpp)
 auvplan_cost_test(cost_replan_ratio_test replan_ratio_test.cpp HEAVY)
+auvplan_cost_test(cost_regression_test regression_test.cpp)
 
 # Replaces the global allocator (tests/support/counting_alloc.h): its own
 # executable. Eigen's check is on too.
-auvplan_cost_test(cost_alloc_test cost_alloc_test.cpp HEAVY)
-target_link_libraries(cost_alloc_test PRIVATE auvplan_test_counting_alloc)
+add_executable(cost_alloc_test cost_alloc_test.cpp cost_test_panic.cpp)
+target_link_libraries(cost_alloc_test PRIVATE auvplan::core GTest::gtest_main
+                                              auvplan_test_counting_alloc)
 target_compile_definitions(cost_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
-auvplan_cost_test(cost_regression_test regression_test.cpp)
+auvplan_warnings(cost_alloc_test)
+add_test(NAME cost.cost_alloc_test COMMAND cost_alloc_test)
+set_tests_properties(cost.cost_alloc_test PROPERTIES LABELS "cost;heavy")
