@@ -1,6 +1,7 @@
 #!/bin/busybox sh
 # /init of the vcan test VM (see docs/vcan_testing.md). Loads the CAN and
-# 9p modules, mounts the host root read-only at /host, creates vcan0, runs
+# 9p modules, mounts the host root read-only at /host (and the host folders
+# under /tmp, /run named by auvplan_shares= at their paths), creates vcan0, runs
 # the job file named on the kernel command line inside chroot /host, and
 # prints the verdict as one marker line on the serial console.
 /bin/busybox mkdir -p /proc /sys /dev /host /sbin /usr/bin /usr/sbin
@@ -12,11 +13,13 @@ mount -t devtmpfs dev /dev
 
 job=""
 nonce=""
+shares=""
 for arg in $(cat /proc/cmdline); do
   case "$arg" in
     auvplan_job=*) job="${arg#auvplan_job=}" ;;
     auvplan_nonce=*) nonce="${arg#auvplan_nonce=}" ;;
     auvplan_timeout=*) inner_timeout="${arg#auvplan_timeout=}" ;;
+    auvplan_shares=*) shares="${arg#auvplan_shares=}" ;;
   esac
 done
 
@@ -55,6 +58,15 @@ mount -t devpts devpts /host/dev/pts
 mount -t tmpfs -o mode=1777 shm /host/dev/shm
 mount -t tmpfs -o mode=1777 tmp /host/tmp || fail "mount /host/tmp"
 mount -t tmpfs -o mode=755 run /host/run || fail "mount /host/run"
+# Folders of the host's /tmp and /run the job needs (a clone under /tmp):
+# share tmpN is the N-th entry of auvplan_shares, mounted at its own path.
+i=0
+for dir in $(echo "$shares" | tr ',' ' '); do
+  mkdir -p "/host$dir" || fail "mkdir /host$dir"
+  mount -t 9p -o trans=virtio,version=9p2000.L,ro,msize=262144 "tmp$i" "/host$dir" ||
+    fail "cannot mount the host's $dir (share tmp$i) over 9p"
+  i=$((i + 1))
+done
 
 ip link set lo up
 ip link add dev vcan0 type vcan || fail "ip link add vcan0 failed"

@@ -2,8 +2,9 @@
 # run_in_qemu.sh BUILD_DIR SCRIPT [ARGS...]
 #
 # Boots a stock Debian kernel under QEMU (TCG unless /dev/kvm is usable)
-# with the vcan module, the host root mounted read-only at / (9p + chroot)
-# and vcan0 up, runs SCRIPT ARGS... inside, and exits 0 only if it exited 0
+# with the vcan module, the host root mounted read-only at / (9p + chroot;
+# folders under /tmp and /run that the job needs are exported too, at their
+# own paths) and vcan0 up, runs SCRIPT ARGS... inside, and exits 0 only if it exited 0
 # there. The kernel and initramfs are cached in BUILD_DIR/vcan-vm/.
 # Any failure to prepare or boot the VM is a test failure, never a pass.
 #
@@ -28,15 +29,34 @@ shift 2
 vm="$build_dir/vcan-vm"
 timeout_s="${AUVPLAN_VCAN_TIMEOUT:-300}"
 
-# The guest sees the host through 9p at the same paths, except where it
-# mounts its own file systems; and the kernel command line cannot hold spaces.
-for p in "$vm" "$script" "$here"; do
+# The guest sees the host through 9p at the same paths, except under /tmp
+# and /run, where it mounts fresh tmpfs. Each directory the job needs from
+# there (the top folder under /tmp or /run of the build dir, the scripts,
+# the current directory and any existing path argument) is exported as an
+# extra read-only 9p share and mounted back at its own path inside that
+# tmpfs, so every path means the same on both sides. /proc, /sys and /dev
+# are the guest's own; the kernel command line cannot hold spaces.
+hidden_roots=()
+add_root() {  # add_root PATH: records the /tmp or /run folder PATH lies in
+  local p=$1 top r
   case "$p" in
-    /tmp/* | /run/* | /proc/* | /sys/* | /dev/*)
-      die "$p is hidden inside the VM (it mounts its own /tmp, /run, /proc, /sys, /dev); use a build dir elsewhere" ;;
-    *[[:space:]]*) die "path with whitespace not supported: $p" ;;
+    *[[:space:],]*) die "path with whitespace or comma not supported: $p" ;;
+    /proc/* | /sys/* | /dev/*)
+      die "$p is hidden inside the VM (it mounts its own /proc, /sys, /dev)" ;;
+    /tmp/* | /run/*) ;;
+    *) return 0 ;;
   esac
+  top=${p#/}; top=${top%%/*}   # tmp or run
+  r=${p#/"$top"/}; r="/$top/${r%%/*}"
+  for p in "${hidden_roots[@]}"; do [ "$p" = "$r" ] && return 0; done
+  [ -d "$r" ] || die "$r is hidden inside the VM (its own /tmp, /run) and not a folder to export; move it into one"
+  hidden_roots+=("$r")
+}
+for p in "$vm" "$script" "$here" "$PWD"; do add_root "$p"; done
+for a in "$@"; do
+  case "$a" in /*) [ -e "$a" ] && add_root "$(realpath "$a")" ;; esac
 done
+[ "${#hidden_roots[@]}" -le 8 ] || die "more than 8 folders under /tmp or /run: ${hidden_roots[*]}"
 
 need() {
   command -v "$1" >/dev/null 2>&1 || die "'$1' not found: apt-get install $2"
@@ -159,13 +179,22 @@ IFS=: read -r -a accels <<<"$accel"
 for a in "${accels[@]}"; do accel_args+=(-accel "$a"); done
 inner_timeout=$((timeout_s > 60 ? timeout_s - 30 : timeout_s))
 
+share_args=()
+shares=""
+for i in "${!hidden_roots[@]}"; do
+  share_args+=(-virtfs "local,path=${hidden_roots[$i]},mount_tag=tmp$i,security_model=none,readonly=on,multidevs=remap")
+  shares="$shares${shares:+,}${hidden_roots[$i]}"
+done
+[ -z "$shares" ] || echo "run_in_qemu: also exporting $shares (hidden under the guest's own /tmp, /run)" >&2
+
 echo "run_in_qemu: booting $(basename "$vmlinuz") ($accel), job $job" >&2
 start=$(date +%s)
 set +e
 timeout -k 10 "$timeout_s" qemu-system-x86_64 "${accel_args[@]}" -m 512 -nographic -no-reboot \
   -nic none -kernel "$vmlinuz" -initrd "$initrd" \
-  -append "console=ttyS0 panic=-1 quiet auvplan_job=$job auvplan_nonce=$nonce auvplan_timeout=$inner_timeout" \
+  -append "console=ttyS0 panic=-1 quiet auvplan_job=$job auvplan_nonce=$nonce auvplan_timeout=$inner_timeout${shares:+ auvplan_shares=$shares}" \
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
+  "${share_args[@]}" \
   </dev/null 2>&1 | tee "$log"
 qemu_rc=${PIPESTATUS[0]}
 set -e
