@@ -7,6 +7,7 @@ add_library(auvplan_scenario STATIC
   scenario.cpp
   run.cpp
   output.cpp
+  output_file.cpp
   plan_command.cpp
   # issue 6: plots, export, current import, Moving AI check, tuner
   progress.cpp

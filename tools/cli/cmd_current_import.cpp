@@ -619,7 +619,8 @@ int current_command(const std::vector<std::string>& args) {
     } else {
       std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
                 << j["dims"][2] << " cells, " << j["unknown"]
-                << " unknown (land or fill: zero current), max |w| " << j["max_speed"] << " m/s\n";
+                << " unknown (land or fill: zero current), max speed |(u, v, w)| " << j["max_speed"]
+                << " m/s\n";
     }
     return 0;
   } catch (const ImportError& e) {

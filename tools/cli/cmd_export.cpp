@@ -2,6 +2,8 @@
 // (occupancy, events, distance, danger band, current) and the planned paths
 // for ParaView, or the same data as JSON for tools/plot. Formats:
 // docs/tools.md.
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -10,6 +12,7 @@
 #include "commands.h"
 #include "map_data.h"
 #include "output.h"
+#include "output_file.h"
 #include "tool_commands.h"
 
 namespace auvplan::cli {
@@ -63,6 +66,16 @@ int export_command(const std::vector<std::string>& args) {
     std::cerr << "auvplan export: need SCENARIO and --vtk or --json-map\n" << kHelp;
     return kExitUsage;
   }
+  // Checked before the run: the reason, and no long run for nothing.
+  for (const std::string* o : {&vtk, &json_map}) {
+    if (o->empty()) continue;
+    const std::string why = output_file_problem(*o);
+    if (!why.empty()) {
+      std::cerr << "auvplan export: " << (o == &vtk ? "--vtk " : "--json-map ") << *o << ": "
+                << why << "\n";
+      return 3;
+    }
+  }
   Scenario s;
   RunResult r;
   int code = 0;
@@ -70,17 +83,22 @@ int export_command(const std::vector<std::string>& args) {
   const MapData m = map_data(s);
   std::string error;
   if (!vtk.empty()) {
+    errno = 0;
     if (!write_vtk_grid(vtk, s, m, error) || !write_vtk_paths(paths_file_for(vtk), r, error)) {
-      std::cerr << error << "\n";
+      const int err = errno;
+      std::cerr << "auvplan export: " << error;
+      if (err != 0) std::cerr << " (" << std::strerror(err) << ")";
+      std::cerr << "\n";
       return 3;
     }
   }
   if (!json_map.empty()) {
+    errno = 0;
     std::ofstream out(json_map);
     out << json_text(plot_json(s, m, r)) << "\n";
     out.flush();
     if (!out) {
-      std::cerr << json_map << ": cannot write\n";
+      std::cerr << "auvplan export: " << write_error(json_map, errno) << "\n";
       return 3;
     }
   }

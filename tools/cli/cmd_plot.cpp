@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "map_data.h"
 #include "output.h"
+#include "output_file.h"
 #include "tool_commands.h"
 
 #ifndef AUVPLAN_PLOT_SCRIPT_DEFAULT
@@ -25,14 +26,21 @@ namespace auvplan::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+/// tools/plot/auvplan_plot.py exits with this when it cannot import
+/// matplotlib or numpy (1: it could not draw or write; its message says why).
+constexpr int kPlotScriptNoModules = 4;
 
 const char* const kHelp =
     "usage: auvplan plot SCENARIO -o OUT.png|OUT.svg [--size WxH] [--dpi N] [--title T]\n"
     "\n"
     "Plans and executes SCENARIO and draws it: 2D maps with obstacles, the\n"
-    "r_max danger band, current arrows, initial path dashed, executed and\n"
-    "replanned paths solid, event obstacles in another colour, start/goal and\n"
-    "the metrics; 3D as a voxel perspective plus xy, xz and yz projections.\n"
+    "r_max danger band, current arrows, the executed path wide and grey under\n"
+    "the initial (dashed) and replanned (solid) paths, obstacles of events\n"
+    "that fired in red (events the run never reached: red x marks),\n"
+    "start/goal and the metrics; 3D as a voxel perspective plus xy, xz and yz\n"
+    "projections.\n"
     "\n"
     "  -o FILE      output, .png or .svg (required)\n"
     "  --size WxH   figure size in pixels at --dpi (default 1000x800)\n"
@@ -115,10 +123,18 @@ int plot_command(const std::vector<std::string>& args) {
       return kExitUsage;
     }
   }
-  const std::string ext = fs::path(out).extension().string();
-  if (file.empty() || out.empty() || (ext != ".png" && ext != ".svg")) {
-    std::cerr << "auvplan plot: need SCENARIO and -o OUT.png or OUT.svg\n" << kHelp;
+  if (file.empty() || out.empty()) {
+    std::cerr << "auvplan plot: need " << (file.empty() ? "SCENARIO" : "")
+              << (file.empty() && out.empty() ? " and " : "")
+              << (out.empty() ? "-o OUT.png or -o OUT.svg" : "") << "\n"
+              << kHelp;
     return kExitUsage;
+  }
+  // A wrong extension is a command-line error (1), an unwritable place is
+  // an output error (3, as for export); both before the run.
+  if (const std::string why = output_file_problem(out, {".png", ".svg"}); !why.empty()) {
+    std::cerr << "auvplan plot: -o " << out << ": " << why << "\n";
+    return output_file_problem(out).empty() ? kExitUsage : 3;
   }
   const std::size_t x = size.find('x');
   if (x == std::string::npos || size.find_first_not_of("0123456789x") != std::string::npos ||
@@ -146,8 +162,31 @@ int plot_command(const std::vector<std::string>& args) {
   }
   close(fd);
   {
+    // The event layer shows only the events that fired; the others (the
+    // goal or a failure came first) go to their own layer, drawn as "not
+    // reached". after_moves 0 events are part of the initial map either way.
+    std::vector<Event> all;
+    all.swap(s.events);
+    std::vector<bool> fired(all.size(), true);
+    for (const std::size_t i : r.unapplied_events) fired[i] = false;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (fired[i] || all[i].after_moves == 0) s.events.push_back(all[i]);
+    }
+    json j = plot_json(s, map_data(s), r);
+    s.events.clear();
+    json not_reached = json::array();
+    for (const std::size_t i : r.unapplied_events) {
+      if (all[i].after_moves == 0) continue;
+      s.events.push_back(all[i]);
+      not_reached.push_back(json{{"field", all[i].field}, {"after_moves", all[i].after_moves}});
+    }
+    if (!s.events.empty()) {
+      j["event_not_reached"] = map_data(s).event;
+      j["events_not_reached"] = not_reached;
+    }
+    s.events = std::move(all);
     std::ofstream tmp(tmpl);
-    tmp << json_text(plot_json(s, map_data(s), r));
+    tmp << json_text(j);
   }
   std::vector<std::string> argv = {find_python(), script, tmpl,    "-o", out,
                                    "--size",      size,   "--dpi", dpi};
@@ -158,8 +197,12 @@ int plot_command(const std::vector<std::string>& args) {
   const int rc = run_process(argv);
   fs::remove(tmpl, ec);
   if (rc != 0) {
-    std::cerr << "auvplan plot: " << argv[0] << " " << script << " failed (exit " << rc
-              << "); is python3-matplotlib installed?\n";
+    // The script prints its own one-line reason; exit 4 from it means the
+    // Python modules are missing, 127 that the interpreter did not start.
+    std::cerr << "auvplan plot: " << argv[0] << " " << script << " failed (exit " << rc << ")";
+    if (rc == kPlotScriptNoModules) std::cerr << "; install python3-matplotlib and python3-numpy";
+    if (rc == 127) std::cerr << "; cannot run " << argv[0] << " (set AUVPLAN_PYTHON)";
+    std::cerr << "\n";
     return 3;
   }
   return code;

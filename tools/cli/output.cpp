@@ -43,6 +43,26 @@ json plan_json(const PlanRecord& p, int dim) {
   return json{{"path", path_json(p.path, dim)}, {"metrics", metrics_json(p)}};
 }
 
+// "[1, 1] [2, 2] ... (40 more) ... [17, 12] [18, 13]": the whole path up to
+// kPathShown cells, else its first and last kPathEnds cells.
+constexpr std::size_t kPathShown = 20;
+constexpr std::size_t kPathEnds = 6;
+std::string path_text(const std::vector<Cell>& path, int dim) {
+  std::string t;
+  auto add = [&](std::size_t i) {
+    if (!t.empty()) t += ' ';
+    t += format_cell(path[i], dim);
+  };
+  if (path.size() <= kPathShown) {
+    for (std::size_t i = 0; i < path.size(); ++i) add(i);
+    return t;
+  }
+  for (std::size_t i = 0; i < kPathEnds; ++i) add(i);
+  t += " ... (" + std::to_string(path.size() - 2 * kPathEnds) + " more) ...";
+  for (std::size_t i = path.size() - kPathEnds; i < path.size(); ++i) add(i);
+  return t;
+}
+
 std::string fmt(double v) {
   if (!std::isfinite(v)) return "inf";
   char buf[32];
@@ -51,6 +71,11 @@ std::string fmt(double v) {
 }
 
 }  // namespace
+
+const char* const kMetricsLegend =
+    "(L length in cells; num cells with d <= r_max; turn turns in 45-degree units; S1 = num + L; "
+    "S2 = turn + L; energy of the path in the current; delta_sum paper current term; cost as "
+    "planned; docs/metrics.md)";
 
 json run_json(const RunResult& r) {
   // failed before the vehicle existed (arena refused, init): no paths at all
@@ -117,6 +142,8 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
   }
   out << "executed  " << r.executed.path.size() << " cells (" << r.executed.path.size() - 1U
       << " moves)" << (r.status == RunStatus::kOk ? ", reached the goal" : ", stopped") << "\n";
+  out << "path      " << path_text(r.executed.path, s.dim)
+      << (r.executed.path.size() > kPathShown ? "  (all cells: --json)" : "") << "\n";
 
   out << "\n";
   char line[256];
@@ -136,6 +163,7 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
   for (std::size_t i = 0; i < r.replans.size(); ++i)
     row("replan " + std::to_string(i + 1), r.replans[i].plan);
   row("executed", r.executed);
+  out << kMetricsLegend << "\n";
   if (!r.unapplied_events.empty()) {
     out << "\nevents not applied ("
         << (r.status == RunStatus::kOk ? "the goal came first" : "the run stopped first") << "):";

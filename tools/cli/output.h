@@ -22,7 +22,11 @@ nlohmann::ordered_json error_json(const std::string& status, const std::string& 
 /// quote the input files) become U+FFFD instead of throwing type_error 316.
 std::string json_text(const nlohmann::ordered_json& j);
 
-/// Multi-line text: status, plans, metrics table, replans, unapplied events.
+/// The one-line legend printed under the summary's metrics table.
+extern const char* const kMetricsLegend;
+
+/// Multi-line text: status, plans, the executed path (abbreviated beyond 20
+/// cells), metrics table with its legend, replans, unapplied events.
 std::string run_summary(const Scenario& s, const RunResult& r);
 
 }  // namespace auvplan::cli

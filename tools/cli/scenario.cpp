@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -74,6 +75,34 @@ std::string num(double v) {
     if (std::stod(q.str()) == v) return q.str();
   }
   return t;
+}
+
+// Offset of the first NUL byte or invalid UTF-8 sequence in `t`, npos if
+// none (for the syntax error of a binary file). O(t.size()).
+std::size_t first_non_utf8(const std::string& t) {
+  std::size_t i = 0;
+  while (i < t.size()) {
+    const auto b = static_cast<unsigned char>(t[i]);
+    if (b == 0U) return i;
+    std::size_t n = 0;
+    if (b < 0x80U) {
+      n = 0;
+    } else if (b >= 0xc2U && b <= 0xdfU) {
+      n = 1;
+    } else if (b >= 0xe0U && b <= 0xefU) {
+      n = 2;
+    } else if (b >= 0xf0U && b <= 0xf4U) {
+      n = 3;
+    } else {
+      return i;
+    }
+    if (i + n >= t.size() && n > 0) return i;
+    for (std::size_t k = 1; k <= n; ++k) {
+      if ((static_cast<unsigned char>(t[i + k]) & 0xc0U) != 0x80U) return i;
+    }
+    i += n + 1;
+  }
+  return std::string::npos;
 }
 
 const char* kind_name(const YAML::Node& n) {
@@ -179,9 +208,28 @@ class Loader {
       if (!root || root.IsNull()) fail("(file)", "empty document, expected a scenario mapping");
       return root;
     } catch (const YAML::ParserException& e) {
+      // yaml-cpp quotes the offending byte raw (a control byte would print
+      // as nothing): show it escaped, and say when the file is not text.
+      std::string msg;
+      for (const char ch : e.msg) {
+        const auto b = static_cast<unsigned char>(ch);
+        if (b < 0x20U || b >= 0x7fU) {
+          char esc[8];
+          std::snprintf(esc, sizeof esc, "\\x%02x", static_cast<unsigned>(b));
+          msg += esc;
+        } else {
+          msg += ch;
+        }
+      }
+      const std::size_t bad = first_non_utf8(text);
+      if (bad != std::string::npos) {
+        msg += "; not a UTF-8 text file (byte " + std::to_string(bad) + " is " +
+               (text[bad] == '\0' ? std::string("a NUL") : std::string("not UTF-8")) +
+               "): is it a binary file?";
+      }
       fail("line " + std::to_string(e.mark.line + 1) + ", column " +
                std::to_string(e.mark.column + 1),
-           "YAML syntax error: " + e.msg);
+           "YAML syntax error: " + msg);
     }
   }
 

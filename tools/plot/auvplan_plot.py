@@ -14,16 +14,26 @@ figure is exactly W x H pixels (PNG) or W/dpi x H/dpi inches (SVG, in pt).
 """
 import argparse
 import json
+import os
 import sys
 
-import matplotlib
+# Exit codes (tools/cli/cmd_plot.cpp reads them): 0 drawn, 1 could not read
+# the input or write the output (one line on stderr says why), 2 bad command
+# line, 4 matplotlib or numpy missing.
+EXIT_NO_MODULES = 4
+try:
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.colors import ListedColormap  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.colors import ListedColormap
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+except ImportError as e:
+    print(f"auvplan_plot.py: {e} (Debian: apt-get install python3-matplotlib python3-numpy)",
+          file=sys.stderr)
+    sys.exit(EXIT_NO_MODULES)
 
 INITIAL = "#1f77b4"
 REPLAN = "#ff7f0e"
@@ -40,30 +50,36 @@ def load(path):
     size = d["size"] + ([1] if d["dim"] == 2 else [])
     w, h, depth = size
     shape = (depth, h, w)  # index x + W (y + H z)
-    for key in ("occupied", "event", "distance", "u", "v", "w"):
+    if "event_not_reached" not in d:  # `export --json-map` has every event in "event"
+        d["event_not_reached"] = [0] * len(d["occupied"])
+        d["events_not_reached"] = []
+    for key in ("occupied", "event", "event_not_reached", "distance", "u", "v", "w"):
         d[key] = np.asarray(d[key], dtype=float).reshape(shape)
     d["W"], d["H"], d["D"] = w, h, depth
     return d
 
 
 def paths(run):
-    """(label, cells, style) for every path of the run, drawing order."""
+    """(label, cells, style) for every path of the run, in drawing order:
+    the executed path first, wide and translucent, then the initial path and
+    the replans on top of it (the vehicle follows each replan, so they
+    overlap the executed path; 3D axes draw in call order)."""
     out = []
+    if run.get("executed", {}).get("path"):
+        out.append(("executed", np.asarray(run["executed"]["path"], float), "executed"))
     if run.get("initial", {}).get("path"):
         out.append(("initial", np.asarray(run["initial"]["path"], float), "initial"))
     for i, rp in enumerate(run.get("replans", [])):
         if rp.get("path"):
             out.append((f"replan {i + 1} (after {rp['after_moves']} moves)",
                         np.asarray(rp["path"], float), "replan"))
-    if run.get("executed", {}).get("path"):
-        out.append(("executed", np.asarray(run["executed"]["path"], float), "executed"))
     return out
 
 
 STYLE = {
-    "initial": dict(color=INITIAL, linestyle="--", linewidth=1.6, zorder=5),
-    "replan": dict(color=REPLAN, linestyle="-", linewidth=1.4, alpha=0.9, zorder=6),
-    "executed": dict(color=EXECUTED, linestyle="-", linewidth=2.2, zorder=7),
+    "executed": dict(color=EXECUTED, linestyle="-", linewidth=4.5, alpha=0.35, zorder=5),
+    "initial": dict(color=INITIAL, linestyle="--", linewidth=1.6, zorder=6),
+    "replan": dict(color=REPLAN, linestyle="-", linewidth=1.6, zorder=7),
 }
 
 
@@ -106,6 +122,11 @@ def draw_layers_2d(ax, d):
         ys, xs = np.nonzero(ev == 2)
         ax.scatter(xs, ys, marker="s", s=30, facecolors="none", edgecolors=EVENT_CLEAR,
                    linewidths=1.0, zorder=3)
+    nr = d["event_not_reached"][0]
+    if (nr > 0).any():
+        ys, xs = np.nonzero(nr > 0)
+        ax.scatter(xs, ys, marker="x", s=14, color=EVENT_ADD, alpha=0.45, linewidths=0.8,
+                   zorder=3)
     if d["has_current"]:
         step = max(1, int(np.ceil(max(W, H) / 25)))
         ys, xs = np.mgrid[0:H:step, 0:W:step]
@@ -128,6 +149,10 @@ def legend_handles(d):
         h.append(Patch(color=EVENT_ADD, label="appears (event)"))
     if (d["event"] == 2).any():
         h.append(Patch(facecolor="none", edgecolor=EVENT_CLEAR, label="cleared (event)"))
+    if (d["event_not_reached"] > 0).any():
+        when = ", ".join(str(e["after_moves"]) for e in d["events_not_reached"])
+        h.append(Line2D([], [], marker="x", color=EVENT_ADD, alpha=0.45, linestyle="none",
+                        label=f"event not reached\n(after {when} moves)"))
     h.append(Line2D([], [], **STYLE["initial"], label="initial path"))
     if d["run"].get("replans"):
         h.append(Line2D([], [], **STYLE["replan"], label="replanned path"))
@@ -170,6 +195,12 @@ def projection(ax, d, axes, label):
     if evp.any():
         ax.imshow(np.where(evp, 1.0, np.nan), origin="lower", extent=ext,
                   cmap=ListedColormap([EVENT_ADD]), alpha=0.5, interpolation="nearest")
+    nrp = (d["event_not_reached"] > 0).any(axis=numpy_axis[drop])
+    if order[0] != axes[1]:
+        nrp = nrp.T
+    if nrp.any():
+        c1, c0 = np.nonzero(nrp)
+        ax.scatter(c0, c1, marker="x", s=10, color=EVENT_ADD, alpha=0.45, linewidths=0.7)
     for _, p, kind in paths(d["run"]):
         ax.plot(p[:, axes[0]], p[:, axes[1]], **STYLE[kind])
     ax.plot(d["start"][axes[0]], d["start"][axes[1]], "o", color="#2ca02c", zorder=8)
@@ -199,6 +230,10 @@ def plot_3d(fig, d):
     else:
         xs, ys, zs = np.nonzero(occ)
         ax.scatter(xs, ys, zs, s=1, c=OBSTACLE, alpha=0.2)
+    nr = d["event_not_reached"].transpose(2, 1, 0) > 0
+    if nr.any():
+        xs, ys, zs = np.nonzero(nr)
+        ax.scatter(xs, ys, zs, marker="x", s=10, color=EVENT_ADD, alpha=0.45, depthshade=False)
     for _, p, kind in paths(d["run"]):
         ax.plot(p[:, 0], p[:, 1], p[:, 2], **STYLE[kind])
     ax.scatter(*d["start"], color="#2ca02c", s=40, depthshade=False)
@@ -210,9 +245,13 @@ def plot_3d(fig, d):
     projection(fig.add_subplot(2, 2, 2), d, (0, 1), "xy (top)")
     projection(fig.add_subplot(2, 2, 3), d, (0, 2), "xz (side)")
     projection(fig.add_subplot(2, 2, 4), d, (1, 2), "yz (front)")
-    fig.subplots_adjust(left=0.06, right=0.97, top=0.92, bottom=0.12, wspace=0.25, hspace=0.3)
-    fig.legend(handles=legend_handles(d)[-5:], loc="lower center", ncol=5, fontsize=8,
-               frameon=False, bbox_to_anchor=(0.5, 0.04))
+    handles = [h for h in legend_handles(d)
+               if h.get_label() != "obstacle" and not h.get_label().startswith("d <=")]
+    rows = (len(handles) + 4) // 5
+    fig.subplots_adjust(left=0.06, right=0.97, top=0.92, bottom=0.10 + 0.035 * rows,
+                        wspace=0.25, hspace=0.3)
+    fig.legend(handles=handles, loc="lower center", ncol=min(len(handles), 5), fontsize=8,
+               frameon=False, bbox_to_anchor=(0.5, 0.035))
 
 
 def main(argv):
@@ -224,7 +263,15 @@ def main(argv):
     ap.add_argument("--title", default="")
     a = ap.parse_args(argv)
     w_px, h_px = (int(v) for v in a.size.lower().split("x"))
-    d = load(a.input)
+    out_dir = os.path.dirname(a.output) or "."
+    if not os.path.isdir(out_dir):
+        print(f"auvplan_plot.py: {a.output}: directory {out_dir} does not exist", file=sys.stderr)
+        return 1
+    try:
+        d = load(a.input)
+    except (OSError, ValueError, KeyError) as e:
+        print(f"auvplan_plot.py: cannot read {a.input}: {e}", file=sys.stderr)
+        return 1
     plt.rcParams["svg.hashsalt"] = "auvplan"
     fig = plt.figure(figsize=(w_px / a.dpi, h_px / a.dpi), dpi=a.dpi)
     if d["dim"] == 2:
@@ -234,7 +281,11 @@ def main(argv):
     fig.suptitle(a.title or d.get("name") or d["scenario"], fontsize=12)
     fig.text(0.5, 0.01, caption(d), ha="center", va="bottom", fontsize=8, wrap=True)
     meta = {"Date": None} if a.output.endswith(".svg") else {"Software": None}
-    fig.savefig(a.output, dpi=a.dpi, metadata=meta)
+    try:
+        fig.savefig(a.output, dpi=a.dpi, metadata=meta)
+    except OSError as e:
+        print(f"auvplan_plot.py: cannot write {a.output}: {e.strerror or e}", file=sys.stderr)
+        return 1
     return 0
 
 
