@@ -92,6 +92,12 @@ TEST(CostMetrics, HandPath2DPaperModel) {
   EXPECT_NEAR(m.turn, e.turn, kTol);
   EXPECT_NEAR(m.S1, e.num + e.L, kTol);
   EXPECT_NEAR(m.S2, e.turn + e.L, kTol);
+  EXPECT_NEAR(m.S3, e.num + e.turn + e.L, kTol);
+  // the paper's Tables 1 to 3 count moves: 4 moves, 2 of them diagonal
+  EXPECT_EQ(m.moves, 4.0);
+  EXPECT_NEAR(m.S1_moves, e.num + 4.0, kTol);
+  EXPECT_NEAR(m.S2_moves, e.turn + 4.0, kTol);
+  EXPECT_NEAR(m.S3_moves, e.num + e.turn + 4.0, kTol);
   EXPECT_NEAR(m.energy, e.energy, kTol);
   EXPECT_NEAR(m.delta_sum, e.delta, kTol);
   // cost = L + sum J + a * delta + k * turn

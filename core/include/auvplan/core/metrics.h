@@ -17,6 +17,11 @@ struct PathMetrics {
   double turn = 0.0;       ///< (4/pi) sum |theta|, 45-degree units
   double S1 = 0.0;         ///< num + L
   double S2 = 0.0;         ///< turn + L
+  double S3 = 0.0;         ///< num + turn + L (the paper's Table 3 score)
+  double moves = 0.0;      ///< number of moves (the paper's L in its Tables 1 to 3)
+  double S1_moves = 0.0;   ///< num + moves
+  double S2_moves = 0.0;   ///< turn + moves
+  double S3_moves = 0.0;   ///< num + turn + moves
   double energy = 0.0;     ///< energy-model cost in the scenario current
   double delta_sum = 0.0;  ///< sum of the paper model's delta (unscaled by a)
   double cost = 0.0;       ///< sum of edge costs + k * turn (the planned objective)
@@ -43,6 +48,7 @@ template <int kDim>
     if (d < 0) return Status::kInvalidArgument;
     const Vec3 w = cost.current().on_edge(cells[i], cells[i + 1]);
     out.L += M::move(d).length;
+    out.moves += 1.0;
     out.energy += cost.energy_base(d, w);
     out.delta_sum += cost.paper_delta(d, w);
     out.cost += cost.edge(cells[i], cells[i + 1], d) + cost.turn(heading, d);
@@ -51,6 +57,10 @@ template <int kDim>
   }
   out.S1 = out.num + out.L;
   out.S2 = out.turn + out.L;
+  out.S3 = out.num + out.turn + out.L;
+  out.S1_moves = out.num + out.moves;
+  out.S2_moves = out.turn + out.moves;
+  out.S3_moves = out.num + out.turn + out.moves;
   return Status::kOk;
 }
 
