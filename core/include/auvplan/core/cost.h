@@ -12,6 +12,11 @@
 //   struct Params; bytes_required(dims, params); init(arena, grid, params);
 //   template <class F> void on_cell_changed(std::uint32_t cell, bool blocked, F&& f);
 //       keeps derived fields current; f(q) for each cell whose edges changed.
+//   void note_cell_changed(std::uint32_t cell, bool blocked);     // O(1)
+//   bool field_repair_pending() const;
+//   template <class F> std::uint32_t repair_field(std::uint32_t max_units, F&& f);
+//       the same, queued and done in bounded slices (units: see
+//       DistanceField::repair); kFieldReadsPerUnit = reads per unit.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +46,13 @@ struct LengthCost {
   bool has_turn_cost() const noexcept { return false; }
   template <class F>
   void on_cell_changed(std::uint32_t /*cell*/, bool /*blocked*/, F&& /*changed*/) noexcept {}
+  void note_cell_changed(std::uint32_t /*cell*/, bool /*blocked*/) noexcept {}
+  bool field_repair_pending() const noexcept { return false; }
+  template <class F>
+  std::uint32_t repair_field(std::uint32_t /*max_units*/, F&& /*changed*/) noexcept {
+    return 0;
+  }
+  static constexpr std::uint32_t kFieldReadsPerUnit = 1;
   double edge(std::uint32_t /*from*/, std::uint32_t /*to*/, int move) const noexcept {
     return Moves<kDim>::move(move).length;
   }

@@ -75,7 +75,7 @@ class CostModel {
   using Params = CostParams;
 
   static constexpr std::size_t bytes_required(const Dims& dims, const CostParams& p) noexcept {
-    return DistanceField<kDim>::bytes_required(dims) +
+    return DistanceField<kDim>::bytes_required(dims, p.r_max) +
            CurrentField<kDim>::bytes_required(dims, p.per_cell_current);
   }
 
@@ -148,17 +148,33 @@ class CostModel {
     return dist_.d2(cell) != DistanceField<kDim>::kFar;
   }
 
-  /// Keeps the distance field current after grid cell `i` changed; f(q) for
-  /// every cell whose threat changed (the edges into q changed). O(r^dim),
-  /// O(r^(2 dim)) for a freed cell.
+  /// Records that grid cell i has just been blocked or freed (the grid bit
+  /// is already set); the field is repaired by repair_field(). O(1).
+  void note_cell_changed(std::uint32_t i, bool blocked) noexcept {
+    if (blocked) {
+      dist_.note_blocked(i);
+    } else {
+      dist_.note_freed(i);
+    }
+  }
+  /// Whether noted changes still wait for repair_field() (threat() and
+  /// edge() may then be stale near them).
+  [[nodiscard]] bool field_repair_pending() const noexcept { return dist_.repair_pending(); }
+  /// At most max_units units of field repair (DistanceField::repair); f(q)
+  /// for every cell whose threat may have changed. Returns the units used.
+  template <class F>
+  std::uint32_t repair_field(std::uint32_t max_units, F&& changed) noexcept {
+    return dist_.repair(max_units, changed);
+  }
+  /// Cost of one repair unit in neighbour reads.
+  static constexpr std::uint32_t kFieldReadsPerUnit = DistanceField<kDim>::kReadsPerUnit;
+
+  /// note_cell_changed + repair_field to completion (the unsliced form);
+  /// f(q) for every cell whose threat changed.
   template <class F>
   void on_cell_changed(std::uint32_t i, bool blocked, F&& changed) noexcept {
-    auto report = [&](std::uint32_t q) { changed(q); };
-    if (blocked) {
-      dist_.on_blocked(i, report);
-    } else {
-      dist_.on_freed(i, report);
-    }
+    note_cell_changed(i, blocked);
+    while (dist_.repair_pending()) (void)dist_.repair(0xFFFFFFFFU, changed);
   }
 
   /// Sets the current of one cell of a per-cell field. Returns whether the
