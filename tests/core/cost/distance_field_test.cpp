@@ -1,10 +1,14 @@
 // DistanceField against brute force: after random block/free sequences
-// (single cells and boxes) every cell holds d^2 to the nearest obstacle
-// exactly when d <= r_max and kFar beyond, in 2D and 3D, for integer and
-// non-integer r_max; a change touches (and reports) only cells within
-// r_max of the changed cell, and reports exactly the cells that changed.
+// (single cells and boxes, one or many noted before a repair, repaired in
+// slices of 1, 2, 7 or unbounded units, notes between slices) every cell
+// holds d^2 to the nearest obstacle exactly when d <= r_max and kFar beyond,
+// in 2D and 3D, for integer and non-integer r_max; a repair changes only
+// cells within r_max of a changed cell, reports every cell it changed and
+// keeps to its budget; seed and queue overflow rebuild; arena sizing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -29,25 +33,37 @@ template <int kDim>
 class Standalone {
  public:
   using DF = auvplan::DistanceField<kDim>;
-  Standalone(const Dims& dims, double r_max) : dims_(dims), r_max_(r_max) {
-    memory_.assign(auvplan::Grid<kDim>::bytes_required(dims) + DF::bytes_required(dims), 0);
+  Standalone(const Dims& dims, double r_max, std::size_t arena_bytes = 0)
+      : dims_(dims), r_max_(r_max) {
+    const std::size_t need =
+        auvplan::Grid<kDim>::bytes_required(dims) + DF::bytes_required(dims, r_max);
+    memory_.assign(arena_bytes == 0 ? need : arena_bytes, 0);
     arena_ = auvplan::Arena(memory_.data(), memory_.size());
     ok_ = grid_.init(arena_, dims, false) == Status::kOk &&
           field_.init(arena_, grid_, r_max) == Status::kOk;
   }
   bool ok() const { return ok_; }
+  DF& field() { return field_; }
+  auvplan::Grid<kDim>& grid() { return grid_; }
 
-  /// Brute-force expected value of one cell.
+  /// Brute-force expected value of one cell: the least squared centre
+  /// distance over the blocked cells of its r_max box.
   std::uint8_t expected(const Cell& c) const {
     long best = -1;
-    for_each_cell([&](const Cell& o) {
-      if (!grid_.blocked(grid_.index(o))) return;
-      const long dx = c.x - o.x;
-      const long dy = c.y - o.y;
-      const long dz = c.z - o.z;
-      const long d2 = dx * dx + dy * dy + dz * dz;
-      if (best < 0 || d2 < best) best = d2;
-    });
+    const int r = static_cast<int>(r_max_) + 1;
+    for (int z = std::max(c.z - r, 0); z <= std::min(c.z + r, dims_.depth - 1); ++z) {
+      for (int y = std::max(c.y - r, 0); y <= std::min(c.y + r, dims_.height - 1); ++y) {
+        for (int x = std::max(c.x - r, 0); x <= std::min(c.x + r, dims_.width - 1); ++x) {
+          const Cell o{x, y, z};
+          if (!grid_.in_bounds(o) || !grid_.blocked(grid_.index(o))) continue;
+          const long dx = c.x - o.x;
+          const long dy = c.y - o.y;
+          const long dz = c.z - o.z;
+          const long d2 = dx * dx + dy * dy + dz * dz;
+          if (best < 0 || d2 < best) best = d2;
+        }
+      }
+    }
     if (best < 0 || std::sqrt(static_cast<double>(best)) > r_max_) return DF::kFar;
     return static_cast<std::uint8_t>(best);
   }
@@ -67,53 +83,67 @@ class Standalone {
     return v;
   }
 
-  /// Sets one cell and checks locality and the reports of that change.
-  /// Returns the number of problems found (0: fine).
-  int change(const Cell& c, bool blocked, std::string& why) {
+  /// Sets the grid bit and notes the change (no repair). Returns whether it
+  /// changed anything.
+  bool set(const Cell& c, bool blocked) {
     const std::uint32_t i = grid_.index(c);
-    if (grid_.blocked(i) == blocked) return 0;
-    const std::vector<std::uint8_t> before = snapshot();
+    if (grid_.blocked(i) == blocked) return false;
     (void)grid_.set_blocked(c, blocked);
-    std::vector<std::uint32_t> reported;
-    auto report = [&](std::uint32_t q) { reported.push_back(q); };
     if (blocked) {
-      field_.on_blocked(i, report);
+      field_.note_blocked(i);
     } else {
-      field_.on_freed(i, report);
+      field_.note_freed(i);
+    }
+    touched_.push_back(c);
+    return true;
+  }
+
+  /// Repairs in slices of `slice` units until done; checks that every slice
+  /// stays within its budget, that every cell whose value changed was
+  /// reported and lies within r_max of a changed cell. Returns problems.
+  int repair(std::uint32_t slice, std::string& why) {
+    const std::vector<std::uint8_t> before = snapshot();
+    std::vector<char> reported(grid_.storage_cells(), 0);
+    int problems = 0;
+    long slices = 0;
+    while (field_.repair_pending()) {
+      const std::uint32_t used =
+          field_.repair(slice, [&](std::uint32_t q) { reported[q] = 1; });
+      if (used > slice || used == 0) {
+        ++problems;
+        why += " slice used " + std::to_string(used) + " of " + std::to_string(slice) + ";";
+        break;
+      }
+      if (++slices > 100000000L) {
+        ++problems;
+        why += " repair does not finish;";
+        break;
+      }
     }
     const std::vector<std::uint8_t> after = snapshot();
-    int problems = 0;
     std::size_t k = 0;
-    std::vector<std::uint32_t> changed;
     for_each_cell([&](const Cell& q) {
       const bool differs = before[k] != after[k];
       ++k;
       if (!differs) return;
-      changed.push_back(grid_.index(q));
-      const double dx = q.x - c.x;
-      const double dy = q.y - c.y;
-      const double dz = q.z - c.z;
-      if (std::sqrt(dx * dx + dy * dy + dz * dz) > r_max_) {
-        ++problems;
-        why += " cell outside the r_max ball changed;";
-      }
-    });
-    for (const std::uint32_t q : reported) {
-      bool found = false;
-      for (const std::uint32_t x : changed) found |= x == q;
-      if (!found) {
-        ++problems;
-        why += " reported a cell that did not change;";
-      }
-    }
-    for (const std::uint32_t x : changed) {
-      bool found = false;
-      for (const std::uint32_t q : reported) found |= x == q;
-      if (!found) {
+      if (reported[grid_.index(q)] == 0) {
         ++problems;
         why += " a changed cell was not reported;";
       }
-    }
+      bool near = false;
+      for (const Cell& c : touched_) {
+        const double dx = q.x - c.x;
+        const double dy = q.y - c.y;
+        const double dz = q.z - c.z;
+        near |= std::sqrt(dx * dx + dy * dy + dz * dz) <= r_max_ + 1e-9;
+      }
+      if (!near && field_.rebuilds() == rebuilds_seen_) {
+        ++problems;
+        why += " a cell outside every change's r_max ball changed;";
+      }
+    });
+    rebuilds_seen_ = field_.rebuilds();
+    touched_.clear();
     return problems;
   }
 
@@ -143,10 +173,15 @@ class Standalone {
   auvplan::Grid<kDim> grid_;
   DF field_;
   bool ok_ = false;
+  std::vector<Cell> touched_;
+  std::uint32_t rebuilds_seen_ = 0;
 };
 
+/// Random blocks and frees (single cells and small boxes); `batch` changes
+/// are noted before one repair in slices of `slice` units.
 template <int kDim>
-void run_standalone(const Dims& dims, double r_max, std::uint64_t seed, int changes) {
+void run_standalone(const Dims& dims, double r_max, std::uint64_t seed, int changes, int batch,
+                    std::uint32_t slice, double density = 0.0) {
   Standalone<kDim> s(dims, r_max);
   ASSERT_TRUE(s.ok());
   CostRng rng(seed);
@@ -154,39 +189,169 @@ void run_standalone(const Dims& dims, double r_max, std::uint64_t seed, int chan
     return Cell{rng.range(0, dims.width - 1), rng.range(0, dims.height - 1),
                 kDim == 2 ? 0 : rng.range(0, dims.depth - 1)};
   };
-  for (int n = 0; n < changes; ++n) {
-    const bool block = rng.chance(0.55);
+  if (density > 0.0) {
+    s.for_each_cell([&](const Cell& c) {
+      if (rng.chance(density)) (void)s.set(c, true);
+    });
     std::string why;
-    int problems = 0;
-    if (rng.chance(0.7)) {
-      problems += s.change(random_cell(), block, why);
-    } else {
-      const Cell a = random_cell();
-      const int ez = kDim == 2 ? 0 : rng.range(0, 2);
-      for (int z = a.z; z <= a.z + ez && z < dims.depth; ++z) {
-        for (int y = a.y; y <= a.y + rng.range(0, 2) && y < dims.height; ++y) {
-          for (int x = a.x; x <= a.x + 2 && x < dims.width; ++x)
-            problems += s.change(Cell{x, y, z}, block, why);
+    ASSERT_EQ(s.repair(slice, why), 0) << why;
+  }
+  for (int n = 0; n < changes; ++n) {
+    for (int b = 0; b < batch; ++b) {
+      const bool block = rng.chance(0.55);
+      if (rng.chance(0.7)) {
+        (void)s.set(random_cell(), block);
+      } else {
+        const Cell a = random_cell();
+        const int ez = kDim == 2 ? 0 : rng.range(0, 2);
+        const int ey = rng.range(0, 2);
+        for (int z = a.z; z <= a.z + ez && z < dims.depth; ++z) {
+          for (int y = a.y; y <= a.y + ey && y < dims.height; ++y) {
+            for (int x = a.x; x <= a.x + 2 && x < dims.width; ++x)
+              (void)s.set(Cell{x, y, z}, block);
+          }
         }
       }
     }
-    ASSERT_EQ(problems, 0) << "r_max=" << r_max << " change " << n << ":" << why;
+    std::string why;
+    ASSERT_EQ(s.repair(slice, why), 0) << "r_max=" << r_max << " change " << n << ":" << why;
     std::string first;
     ASSERT_EQ(s.mismatches(first), 0)
-        << "r_max=" << r_max << " after change " << n << ": " << first;
+        << "r_max=" << r_max << " seed=" << seed << " after change " << n << ": " << first;
   }
 }
 
 TEST(CostDistanceField, Standalone2D) {
   const double radii[] = {0.0, 1.0, 1.5, 2.0, 2.5, 3.0, 4.2, 15.0};
   std::uint64_t seed = 0xD15D0002ULL;
-  for (const double r : radii) run_standalone<2>(Dims{21, 17, 1}, r, seed++, 160);
+  for (const double r : radii) run_standalone<2>(Dims{21, 17, 1}, r, seed++, 160, 1, 1000000);
 }
 
 TEST(CostDistanceField, Standalone3D) {
   const double radii[] = {0.0, 1.0, 1.7320508, 2.5, 3.0, 4.5};
   std::uint64_t seed = 0xD15D0003ULL;
-  for (const double r : radii) run_standalone<3>(Dims{8, 8, 7}, r, seed++, 100);
+  for (const double r : radii) run_standalone<3>(Dims{8, 8, 7}, r, seed++, 100, 1, 1000000);
+}
+
+// Many changes queued before one repair, repaired in slices of 1, 2 and 7
+// units, on sparse and dense maps.
+TEST(CostDistanceField, QueuedAndSliced2D) {
+  const double radii[] = {1.0, 2.5, 4.0, 7.3, 12.9, 13.0, 15.0};
+  const std::uint32_t slices[] = {1, 2, 7};
+  std::uint64_t seed = 0xD15D1002ULL;
+  for (const double r : radii) {
+    for (const std::uint32_t sl : slices) {
+      run_standalone<2>(Dims{34, 29, 1}, r, seed++, 25, 6, sl, 0.0);
+      run_standalone<2>(Dims{34, 29, 1}, r, seed++, 25, 6, sl, 0.15);
+    }
+  }
+}
+
+TEST(CostDistanceField, QueuedAndSliced3D) {
+  const double radii[] = {1.0, 1.7320508, 3.0, 5.5, 7.0, 9.9};
+  const std::uint32_t slices[] = {1, 2, 7};
+  std::uint64_t seed = 0xD15D1003ULL;
+  for (const double r : radii) {
+    for (const std::uint32_t sl : slices) {
+      run_standalone<3>(Dims{14, 12, 11}, r, seed++, 12, 5, sl, 0.0);
+      run_standalone<3>(Dims{14, 12, 11}, r, seed++, 12, 5, sl, 0.1);
+    }
+  }
+}
+
+// Notes that arrive while a repair is half done (the planner notes changes
+// between slices).
+template <int kDim>
+void run_interleaved(const Dims& dims, double r_max, std::uint64_t seed, double density) {
+  Standalone<kDim> s(dims, r_max);
+  ASSERT_TRUE(s.ok());
+  CostRng rng(seed);
+  s.for_each_cell([&](const Cell& c) {
+    if (rng.chance(density)) (void)s.set(c, true);
+  });
+  std::string why;
+  ASSERT_EQ(s.repair(1000000, why), 0) << why;
+  for (int n = 0; n < 300; ++n) {
+    const Cell c{rng.range(0, dims.width - 1), rng.range(0, dims.height - 1),
+                 kDim == 2 ? 0 : rng.range(0, dims.depth - 1)};
+    const bool blocked = s.grid().blocked(s.grid().index(c));
+    (void)s.set(c, !blocked);
+    (void)s.field().repair(static_cast<std::uint32_t>(rng.range(0, 40)), [](std::uint32_t) {});
+  }
+  ASSERT_EQ(s.repair(3, why), 0) << why;
+  std::string first;
+  ASSERT_EQ(s.mismatches(first), 0) << "r_max=" << r_max << " seed=" << seed << ": " << first;
+}
+
+TEST(CostDistanceField, NotesBetweenSlices) {
+  std::uint64_t seed = 0xD15D2000ULL;
+  for (const double r : {1.5, 3.0, 6.0, 13.5, 15.0}) {
+    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.05);
+    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.3);
+  }
+  for (const double r : {1.5, 3.0, 7.5, 10.0}) {
+    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.04);
+    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.25);
+  }
+}
+
+// More changes than the seed store holds: the sliced rebuild takes over and
+// the result is still exact.
+TEST(CostDistanceField, SeedOverflowRebuilds) {
+  using DF = auvplan::DistanceField<2>;
+  Standalone<2> s(Dims{70, 40, 1}, 3.5);
+  ASSERT_TRUE(s.ok());
+  CostRng rng(0xD15D3000ULL);
+  int noted = 0;
+  while (noted <= static_cast<int>(DF::kSeedCapacity) + 10) {
+    if (s.set(Cell{rng.range(0, 69), rng.range(0, 39), 0}, rng.chance(0.7))) ++noted;
+  }
+  std::string why;
+  ASSERT_EQ(s.repair(5, why), 0) << why;
+  EXPECT_GE(s.field().rebuilds(), 2U);  // the one of init() and the overflow
+  std::string first;
+  ASSERT_EQ(s.mismatches(first), 0) << first;
+}
+
+// Many far-apart changes in one batch (each seed's wave is drained before
+// the next seed starts, so the work queue holds about one ball).
+TEST(CostDistanceField, LargeBatch3D) {
+  Standalone<3> s(Dims{40, 40, 30}, 6.0);
+  ASSERT_TRUE(s.ok());
+  for (int z = 2; z < 28; z += 3) {
+    for (int y = 2; y < 38; y += 9) {
+      for (int x = 2; x < 38; x += 9) (void)s.set(Cell{x, y, z}, true);
+    }
+  }
+  std::string why;
+  ASSERT_EQ(s.repair(64, why), 0) << why;
+  std::string first;
+  ASSERT_EQ(s.mismatches(first), 0) << first;
+  for (int z = 2; z < 28; z += 3) {
+    for (int y = 2; y < 38; y += 9) {
+      for (int x = 2; x < 38; x += 9) (void)s.set(Cell{x, y, z}, false);
+    }
+  }
+  ASSERT_EQ(s.repair(64, why), 0) << why;
+  ASSERT_EQ(s.mismatches(first), 0) << first;
+}
+
+// The arena: bytes_required is enough; short by the work queue, init refuses.
+TEST(CostDistanceField, ArenaSizing) {
+  for (const double r : {0.0, 2.5, 15.0}) {
+    const Dims d2{33, 21, 1};
+    const std::size_t need2 =
+        auvplan::Grid<2>::bytes_required(d2) + auvplan::DistanceField<2>::bytes_required(d2, r);
+    EXPECT_TRUE(Standalone<2>(d2, r, need2).ok());
+    const std::size_t queue2 = 4U * auvplan::DistanceField<2>::queue_capacity(r);
+    EXPECT_FALSE(Standalone<2>(d2, r, need2 - queue2).ok());
+    const Dims d3{9, 8, 7};
+    const std::size_t need3 =
+        auvplan::Grid<3>::bytes_required(d3) + auvplan::DistanceField<3>::bytes_required(d3, r);
+    EXPECT_TRUE(Standalone<3>(d3, r, need3).ok());
+    const std::size_t queue3 = 4U * auvplan::DistanceField<3>::queue_capacity(r);
+    EXPECT_FALSE(Standalone<3>(d3, r, need3 - queue3).ok());
+  }
 }
 
 // The same through the planner (set_blocked / set_box route the changes).

@@ -1,13 +1,34 @@
 // Distance from each cell centre to the nearest obstacle cell centre, kept
-// only where it matters (up to r_max) and stored exactly: as the squared
-// distance in one byte (d^2 <= 225 for r_max <= 15 cells), kFar beyond.
-// Blocking or freeing a cell updates only cells within r_max of it.
+// only where it matters (up to r_max <= 15 cells) and stored exactly.
+//
+// Storage: one uint16 code per cell, (d2 << 8) | rank, where d2 <= 225 is
+// the squared distance to the nearest obstacle and rank picks that obstacle
+// among the ball offsets with the same d2 (at most 240 of them), so the code
+// is both the distance and a reference to the nearest obstacle; kFarCode
+// (d2 byte 255 = kFar) beyond r_max. d2() is one load and a shift.
+//
+// Updates are queued (note_blocked / note_freed, O(1)) and repaired in
+// bounded slices (repair):
+//   blocked cell o: a lower wave from o, offering o to the neighbours of every
+//     cell that improves (only cells whose distance drops are written);
+//   freed cell o:   a scan of o's r_max ball clears exactly the cells whose
+//     reference is o, and each cleared cell pulls the best valid reference of
+//     its neighbours, then improves onward (a raise, then a lower wave).
+// Ties are broken towards the obstacle with the smaller storage index, so
+// every cell converges to one canonical nearest obstacle. Propagating over
+// the 8/26 neighbourhood is not exact for every offset (a cell's nearest
+// obstacle may be held by none of its neighbours); the offsets where it is
+// not proven exact are listed in distance_field_corrections.h and checked
+// directly (a blocked cell stamps them, a cleared cell reads them). Proof and
+// tests: docs/design.md, tests/core/cost/distance_field_lemma_test.cpp.
+// A full work queue or seed store schedules a rebuild, itself sliced.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
 #include "auvplan/core/arena.h"
+#include "auvplan/core/distance_field_corrections.h"
 #include "auvplan/core/geometry.h"
 #include "auvplan/core/grid.h"
 #include "auvplan/core/status.h"
@@ -18,188 +39,529 @@ template <int kDim>
 class DistanceField {
  public:
   static constexpr std::uint8_t kFar = 255;
+  static constexpr std::uint16_t kFarCode = 0xFFFF;
   static constexpr double kMaxRadius = 15.0;
-
-  /// Changes note_*() can hold before repair(): more schedules a rebuild.
+  static constexpr int kMoves = Moves<kDim>::kCount;
+  /// One repair unit is at most kReadsPerUnit cell reads (a cell's
+  /// neighbourhood, or that many entries of a ball scan, correction list or
+  /// rebuild sweep), each with an O(1) decode/compare, plus at most
+  /// kReadsPerUnit queue pushes and changed() calls.
+  static constexpr std::uint32_t kReadsPerUnit = static_cast<std::uint32_t>(kMoves);
+  /// Noted changes held until repair() takes them; one more schedules a
+  /// rebuild.
   static constexpr std::uint32_t kSeedCapacity = 1024;
-  /// Cost of one repair unit, in neighbour reads (for converting units into
-  /// a search budget).
-  static constexpr std::uint32_t kReadsPerUnit = static_cast<std::uint32_t>(Moves<kDim>::kCount);
+
+  /// floor(r_max) and floor(r_max^2) as the field uses them.
+  static constexpr std::int32_t radius_of(double r_max) noexcept {
+    return static_cast<std::int32_t>(r_max);
+  }
+  static constexpr std::int32_t r2_of(double r_max) noexcept {
+    return static_cast<std::int32_t>(r_max * r_max + 1e-9);
+  }
+  /// Lattice offsets with squared length <= floor(r_max^2): the ball table.
+  static constexpr std::uint32_t ball_count(double r_max) noexcept {
+    const std::int32_t r = radius_of(r_max);
+    const std::int32_t r2 = r2_of(r_max);
+    const std::int32_t zr = kDim == 2 ? 0 : r;
+    std::uint32_t n = 0;
+    for (std::int32_t z = -zr; z <= zr; ++z)
+      for (std::int32_t y = -r; y <= r; ++y)
+        for (std::int32_t x = -r; x <= r; ++x) n += x * x + y * y + z * z <= r2 ? 1U : 0U;
+    return n;
+  }
+  /// Entries of the work queue: one ball plus 256. A repair that needs more
+  /// (many changes far apart, or one large box) falls back to a rebuild.
+  static constexpr std::uint32_t queue_capacity(double r_max) noexcept {
+    return ball_count(r_max) + 256U;
+  }
 
   static constexpr std::size_t bytes_required(const Dims& dims,
-                                              double /*r_max*/ = kMaxRadius) noexcept {
-    return arena_bytes_for<std::uint8_t>(
+                                              double r_max = kMaxRadius) noexcept {
+    const std::int32_t side = 2 * radius_of(r_max) + 1;
+    const auto cube = static_cast<std::size_t>(kDim == 2 ? side * side : side * side * side);
+    return arena_bytes_for<std::uint16_t>(
                static_cast<std::size_t>(Grid<kDim>::storage_cells(dims))) +
+           arena_bytes_for<Offset>(ball_count(r_max)) + arena_bytes_for<std::uint8_t>(cube) +
+           arena_bytes_for<std::uint32_t>(queue_capacity(r_max)) +
            arena_bytes_for<std::uint32_t>(kSeedCapacity);
   }
 
-  /// Takes storage for `grid` and computes the field from its current
-  /// obstacles. kInvalidArgument unless 0 <= r_max <= kMaxRadius.
-  /// O(cells + obstacles * r_max^dim).
+  /// Takes bytes_required(dims, r_max) from `arena` and computes the field
+  /// from the grid's current obstacles. kInvalidArgument unless 0 <= r_max
+  /// <= kMaxRadius. O(cells + obstacles * r_max^dim).
   [[nodiscard]] Status init(Arena& arena, const Grid<kDim>& grid, double r_max) noexcept {
     if (!(r_max >= 0.0 && r_max <= kMaxRadius)) return Status::kInvalidArgument;
     grid_ = &grid;
-    radius_ = static_cast<std::int32_t>(r_max);
-    r2_max_ = static_cast<std::int32_t>(r_max * r_max + 1e-9);
-    d2_ = arena.take<std::uint8_t>(grid.storage_cells());
-    if (d2_ == nullptr) return Status::kCapacityExceeded;
+    radius_ = radius_of(r_max);
+    r2_max_ = r2_of(r_max);
+    side_ = 2 * radius_ + 1;
+    pw_ = grid.dims().width + 2;
+    plane_ = kDim == 2 ? 0 : pw_ * (grid.dims().height + 2);
+    ball_n_ = ball_count(r_max);
+    const auto cube = static_cast<std::size_t>(kDim == 2 ? side_ * side_ : side_ * side_ * side_);
+    code_ = arena.take<std::uint16_t>(grid.storage_cells());
+    ball_ = arena.take<Offset>(ball_n_);
+    rank_ = arena.take<std::uint8_t>(cube);
+    queue_cap_ = queue_capacity(r_max);
+    queue_ = arena.take<std::uint32_t>(queue_cap_);
     seeds_ = arena.take<std::uint32_t>(kSeedCapacity);
-    if (seeds_ == nullptr) return Status::kCapacityExceeded;
+    if (code_ == nullptr || ball_ == nullptr || rank_ == nullptr || queue_ == nullptr ||
+        seeds_ == nullptr) {
+      return Status::kCapacityExceeded;
+    }
+    build_tables();
+    corrections_n_ = 0;
+    const auto* const table = corrections();
+    const std::uint32_t total = kDim == 2 ? sizeof(distance_field_detail::kCorrections2) /
+                                                sizeof(distance_field_detail::kCorrections2[0])
+                                          : sizeof(distance_field_detail::kCorrections3) /
+                                                sizeof(distance_field_detail::kCorrections3[0]);
+    while (corrections_n_ < total && table[corrections_n_].d2 <= r2_max_) ++corrections_n_;
+    for (std::uint32_t i = 0; i < grid.storage_cells(); ++i) code_[i] = kFarCode;
+    clear_work();
+    seed_head_ = 0;
     seed_count_ = 0;
-    rebuild_pending_ = false;
-    rebuild();
+    start_rebuild();
+    while (rebuild_phase_ != 0) (void)rebuild_unit([](std::uint32_t) {});
     return Status::kOk;
   }
 
-  /// Recomputes everything from the grid. O(cells + obstacles * r^dim).
-  void rebuild() noexcept {
-    const std::uint32_t n = grid_->storage_cells();
-    for (std::uint32_t i = 0; i < n; ++i) d2_[i] = kFar;
-    const Dims& d = grid_->dims();
-    for (std::int32_t z = 0; z < d.depth; ++z) {
-      for (std::int32_t y = 0; y < d.height; ++y) {
-        for (std::int32_t x = 0; x < d.width; ++x) {
-          const Cell c{x, y, z};
-          if (grid_->blocked(grid_->index(c))) stamp(c, [](std::uint32_t) {});
-        }
-      }
-    }
-  }
-
-  /// Call after `i` became blocked. f(q) for each cell whose value changed.
-  /// O(r^dim).
-  template <class F>
-  void on_blocked(std::uint32_t i, F&& changed) noexcept {
-    stamp(grid_->cell(i), changed);
-  }
-
-  /// Call after `i` became free. Only cells whose nearest obstacle was `i`
-  /// are recomputed, each by a scan of its own r-ball. O(r^(2 dim)) worst.
-  template <class F>
-  void on_freed(std::uint32_t i, F&& changed) noexcept {
-    const Cell c = grid_->cell(i);
-    for_ball(c, [&](const Cell& q, std::int32_t d2) {
-      const std::uint32_t qi = grid_->index(q);
-      if (d2_[qi] != d2) return;  // its nearest obstacle is elsewhere
-      const std::uint8_t v = recompute(q);
-      if (v != d2_[qi]) {
-        d2_[qi] = v;
-        changed(qi);
-      }
-    });
-  }
-
-  /// Records that grid cell i has just become blocked (the grid bit is
-  /// already set). O(1). The field is exact again once !repair_pending().
+  /// Records that grid cell i (in bounds) has just become blocked; the grid
+  /// bit is already set. O(1); never loses a change (a full seed store
+  /// schedules a rebuild). d2() is exact again once !repair_pending().
   void note_blocked(std::uint32_t i) noexcept { note(i, false); }
-  /// Records that grid cell i has just become free. O(1).
+  /// Records that grid cell i has just become free. O(1), as note_blocked.
   void note_freed(std::uint32_t i) noexcept { note(i, true); }
+
   [[nodiscard]] bool repair_pending() const noexcept {
-    return seed_count_ != 0 || rebuild_pending_;
+    return rebuild_phase_ != 0 || seed_count_ != 0 || work_count_ != 0 || job_ != Job::kNone;
   }
-  /// Does at most max_units units of repair work; changed(q) for each cell
-  /// whose d2 changed (repeats allowed). Returns the units used.
-  /// (Interim: one unit is one noted change, repaired by the stamp/rescan.)
+
+  /// At most max_units units of repair (see kReadsPerUnit); changed(q) for
+  /// each cell whose d2 changed (repeats allowed). Returns the units used.
+  /// Total work of a repair: a blocked cell costs one unit per cell whose
+  /// distance drops, plus ceil(corrections / kReadsPerUnit) (none in 3D for
+  /// r_max < 7, none in 2D for r_max < 13); a freed cell costs
+  /// ceil(ball / kReadsPerUnit) for the scan plus, per cleared cell, one unit
+  /// and ceil(corrections checked / kReadsPerUnit), plus one unit per cell
+  /// the refill improves. A rebuild costs O(cells + obstacles * ball) reads.
   template <class F>
   std::uint32_t repair(std::uint32_t max_units, F&& changed) noexcept {
     std::uint32_t used = 0;
-    if (rebuild_pending_) {
-      if (max_units == 0) return 0;
-      rebuild_reporting(changed);
-      rebuild_pending_ = false;
-      seed_count_ = 0;
-      return 1;
-    }
-    while (used < max_units && seed_count_ != 0) {
-      const std::uint32_t i = seeds_[--seed_count_] & 0x7FFFFFFFU;
-      if (grid_->blocked(i)) {
-        on_blocked(i, changed);
+    while (used < max_units) {
+      if (rebuild_phase_ != 0) {
+        used += rebuild_unit(changed);
+      } else if (pull_active_) {
+        pull_corrections(changed);
+        ++used;
+      } else if (work_count_ != 0) {
+        const std::uint32_t e = queue_[work_head_];
+        work_head_ = work_head_ + 1U == queue_cap_ ? 0U : work_head_ + 1U;
+        --work_count_;
+        if ((e & kPullTag) != 0U) {
+          pull(e & ~kPullTag, changed);
+        } else {
+          offer(e, changed);
+        }
+        ++used;
+      } else if (job_ != Job::kNone) {
+        job_unit(changed);
+        ++used;
+      } else if (seed_count_ != 0) {
+        const std::uint32_t e = seeds_[seed_head_];
+        seed_head_ = seed_head_ + 1U == kSeedCapacity ? 0U : seed_head_ + 1U;
+        --seed_count_;
+        start_job(e & ~kFreedTag, (e & kFreedTag) != 0U, changed);
+        ++used;
       } else {
-        on_freed(i, changed);
+        break;
       }
-      ++used;
     }
     return used;
   }
 
   /// Squared distance (cells^2) to the nearest obstacle, or kFar if > r_max.
-  [[nodiscard]] std::uint8_t d2(std::uint32_t i) const noexcept { return d2_[i]; }
+  [[nodiscard]] std::uint8_t d2(std::uint32_t i) const noexcept {
+    return static_cast<std::uint8_t>(code_[i] >> 8U);
+  }
   [[nodiscard]] std::int32_t radius() const noexcept { return radius_; }
+  /// Correction offsets in use for this r_max (see the file comment).
+  [[nodiscard]] std::uint32_t correction_count() const noexcept { return corrections_n_; }
+  [[nodiscard]] std::uint32_t queue_capacity() const noexcept { return queue_cap_; }
+  /// Rebuilds scheduled by a full queue or seed store since init().
+  [[nodiscard]] std::uint32_t rebuilds() const noexcept { return rebuilds_; }
+  /// Storage index of the obstacle cell i refers to (i's nearest), or
+  /// storage_cells() when d2(i) == kFar.
+  [[nodiscard]] std::uint32_t nearest(std::uint32_t i) const noexcept {
+    if (code_[i] == kFarCode) return grid_->storage_cells();
+    return ref_of(i, code_[i]);
+  }
 
  private:
-  void note(std::uint32_t i, bool freed) noexcept {
-    if (seed_count_ == kSeedCapacity) {
-      rebuild_pending_ = true;
-      return;
-    }
-    seeds_[seed_count_++] = i | (freed ? 0x80000000U : 0U);
+  struct Offset {
+    std::int8_t dx;
+    std::int8_t dy;
+    std::int8_t dz;
+    std::uint8_t d2;
+  };
+  enum class Job : std::uint8_t { kNone, kStampCorrections, kScan };
+  static constexpr std::uint32_t kFreedTag = 0x80000000U;
+  static constexpr std::uint32_t kPullTag = 0x80000000U;
+  using MT = MoveTable<kDim>;
+
+  static const distance_field_detail::CorrectionOffset* corrections() noexcept {
+    if (kDim == 2) return distance_field_detail::kCorrections2;
+    return distance_field_detail::kCorrections3;
   }
 
-  template <class F>
-  void rebuild_reporting(F&& changed) noexcept {
-    const Dims& d = grid_->dims();
-    for (std::int32_t z = 0; z < d.depth; ++z) {
-      for (std::int32_t y = 0; y < d.height; ++y) {
-        for (std::int32_t x = 0; x < d.width; ++x) {
-          const Cell c{x, y, z};
-          const std::uint32_t q = grid_->index(c);
-          const std::uint8_t v = recompute(c);
-          if (v != d2_[q]) {
-            d2_[q] = v;
-            changed(q);
-          }
-        }
-      }
-    }
-  }
-
-  template <class F>
-  void for_ball(const Cell& c, F&& f) const {
-    const Dims& d = grid_->dims();
+  void build_tables() noexcept {
+    // counting sort of the ball by d2, then z, y, x
+    for (std::int32_t k = 0; k <= kMaxD2 + 1; ++k) start_[k] = 0;
     const std::int32_t r = radius_;
     const std::int32_t zr = kDim == 2 ? 0 : r;
-    for (std::int32_t dz = -zr; dz <= zr; ++dz) {
-      const std::int32_t z = c.z + dz;
-      if (z < 0 || z >= d.depth) continue;
-      for (std::int32_t dy = -r; dy <= r; ++dy) {
-        const std::int32_t y = c.y + dy;
-        if (y < 0 || y >= d.height) continue;
-        for (std::int32_t dx = -r; dx <= r; ++dx) {
-          const std::int32_t x = c.x + dx;
-          if (x < 0 || x >= d.width) continue;
-          const std::int32_t d2 = dx * dx + dy * dy + dz * dz;
-          if (d2 <= r2_max_) f(Cell{x, y, z}, d2);
+    for (std::int32_t z = -zr; z <= zr; ++z)
+      for (std::int32_t y = -r; y <= r; ++y)
+        for (std::int32_t x = -r; x <= r; ++x) {
+          const std::int32_t d = x * x + y * y + z * z;
+          if (d <= r2_max_) ++start_[d + 1];
         }
+    for (std::int32_t k = 1; k <= kMaxD2 + 1; ++k) start_[k] += start_[k - 1];
+    std::uint16_t fill[kMaxD2 + 1];
+    for (std::int32_t k = 0; k <= kMaxD2; ++k) fill[k] = 0;
+    for (std::int32_t z = -zr; z <= zr; ++z)
+      for (std::int32_t y = -r; y <= r; ++y)
+        for (std::int32_t x = -r; x <= r; ++x) {
+          const std::int32_t d = x * x + y * y + z * z;
+          if (d > r2_max_) continue;
+          const std::uint32_t at = start_[d] + fill[d];
+          ball_[at] = Offset{static_cast<std::int8_t>(x), static_cast<std::int8_t>(y),
+                             static_cast<std::int8_t>(z), static_cast<std::uint8_t>(d)};
+          rank_[cube_index(x, y, z)] = static_cast<std::uint8_t>(fill[d]);
+          ++fill[d];
+        }
+  }
+
+  std::uint32_t cube_index(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
+    const std::int32_t r = radius_;
+    return static_cast<std::uint32_t>((x + r) + side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
+  }
+  /// Code of the offset (x, y, z) from a cell to its obstacle; d <= r2_max_.
+  std::uint16_t encode(std::int32_t x, std::int32_t y, std::int32_t z,
+                       std::int32_t d) const noexcept {
+    return static_cast<std::uint16_t>(static_cast<std::uint32_t>(d) << 8U |
+                                      rank_[cube_index(x, y, z)]);
+  }
+  const Offset& decode(std::uint16_t c) const noexcept {
+    return ball_[start_[c >> 8U] + (c & 0xFFU)];
+  }
+  std::int32_t storage_offset(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
+    return x + y * pw_ + z * plane_;
+  }
+  static std::uint32_t add(std::uint32_t i, std::int32_t off) noexcept {
+    return static_cast<std::uint32_t>(static_cast<std::int64_t>(i) + off);
+  }
+  std::uint32_t ref_of(std::uint32_t q, std::uint16_t c) const noexcept {
+    const Offset& o = decode(c);
+    return add(q, storage_offset(o.dx, o.dy, o.dz));
+  }
+  /// Whether (d, ref) beats cell q's current code (ties: smaller index).
+  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d, std::uint32_t ref) const noexcept {
+    if (cur == kFarCode) return true;
+    const auto cd = static_cast<std::int32_t>(cur >> 8U);
+    if (d != cd) return d < cd;
+    return ref < ref_of(q, cur);
+  }
+  bool inside(const Cell& c) const noexcept {
+    const Dims& d = grid_->dims();
+    return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < d.width && c.y < d.height && c.z < d.depth;
+  }
+
+  template <class F>
+  void set_code(std::uint32_t q, std::uint16_t c, F& changed) noexcept {
+    const std::uint16_t old = code_[q];
+    code_[q] = c;
+    if ((old >> 8U) != (c >> 8U)) changed(q);
+  }
+
+  void note(std::uint32_t i, bool freed) noexcept {
+    if (seed_count_ == kSeedCapacity) {
+      start_rebuild();  // the rebuild reads the grid: every noted change is in it
+      return;
+    }
+    std::uint32_t at = seed_head_ + seed_count_;
+    if (at >= kSeedCapacity) at -= kSeedCapacity;
+    seeds_[at] = i | (freed ? kFreedTag : 0U);
+    ++seed_count_;
+  }
+
+  void push(std::uint32_t e) noexcept {
+    if (work_count_ == queue_cap_) {
+      start_rebuild();
+      return;
+    }
+    std::uint32_t at = work_head_ + work_count_;
+    if (at >= queue_cap_) at -= queue_cap_;
+    queue_[at] = e;
+    ++work_count_;
+  }
+
+  void clear_work() noexcept {
+    work_head_ = 0;
+    work_count_ = 0;
+    job_ = Job::kNone;
+    pull_active_ = false;
+  }
+
+  // ---- lower: s offers its (valid) obstacle to its neighbours -------------
+  template <class F>
+  void offer(std::uint32_t s, F& changed) noexcept {
+    const std::uint16_t c = code_[s];
+    if (c == kFarCode) return;
+    const Offset& o = decode(c);
+    const std::uint32_t ref = add(s, storage_offset(o.dx, o.dy, o.dz));
+    if (!grid_->blocked(ref)) return;  // stale: the freed cell's scan clears s
+    for (int d = 0; d < kMoves; ++d) {
+      const std::uint32_t n = grid_->neighbour(s, d);
+      if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
+      const std::int32_t x = o.dx - MT::kTable.dx[d];
+      const std::int32_t y = o.dy - MT::kTable.dy[d];
+      const std::int32_t z = o.dz - MT::kTable.dz[d];
+      const std::int32_t dd = x * x + y * y + z * z;
+      if (dd > r2_max_) continue;
+      if (!better(n, code_[n], dd, ref)) continue;
+      set_code(n, encode(x, y, z, dd), changed);
+      push(n);
+      if (rebuild_phase_ != 0) return;
+    }
+  }
+
+  // ---- raise: a cleared cell q takes the best valid obstacle of its
+  // neighbours, then the correction offsets (pull_corrections) ----------------
+  template <class F>
+  void pull(std::uint32_t q, F& changed) noexcept {
+    if (grid_->blocked(q)) return;
+    std::uint16_t best = code_[q];
+    std::uint32_t best_ref = 0;
+    if (best != kFarCode) {
+      best_ref = ref_of(q, best);
+      if (!grid_->blocked(best_ref)) best = kFarCode;
+    }
+    for (int d = 0; d < kMoves; ++d) {
+      const std::uint32_t n = grid_->neighbour(q, d);
+      const std::uint16_t c = code_[n];
+      if (c == kFarCode) continue;
+      const Offset& o = decode(c);
+      const std::uint32_t ref = add(n, storage_offset(o.dx, o.dy, o.dz));
+      if (!grid_->blocked(ref)) continue;
+      const std::int32_t x = o.dx + MT::kTable.dx[d];
+      const std::int32_t y = o.dy + MT::kTable.dy[d];
+      const std::int32_t z = o.dz + MT::kTable.dz[d];
+      const std::int32_t dd = x * x + y * y + z * z;
+      if (dd > r2_max_) continue;
+      if (!better(q, best, dd, ref)) continue;
+      best = encode(x, y, z, dd);
+      best_ref = ref;
+    }
+    pull_q_ = q;
+    pull_best_ = best;
+    pull_ref_ = best_ref;
+    pull_k_ = 0;
+    pull_cell_ = grid_->cell(q);
+    pull_active_ = corrections_n_ != 0;
+    if (!pull_active_) finish_pull(changed);
+  }
+
+  template <class F>
+  void pull_corrections(F& changed) noexcept {
+    const auto* const table = corrections();
+    const std::uint32_t end = pull_k_ + kReadsPerUnit;
+    for (; pull_k_ < corrections_n_ && pull_k_ < end; ++pull_k_) {
+      const auto& v = table[pull_k_];
+      const std::int32_t dd = v.d2;
+      if (pull_best_ != kFarCode && dd > static_cast<std::int32_t>(pull_best_ >> 8U)) {
+        pull_k_ = corrections_n_;
+        break;
       }
+      const Cell t{pull_cell_.x + v.dx, pull_cell_.y + v.dy, pull_cell_.z + v.dz};
+      if (!inside(t)) continue;
+      const std::uint32_t ref = add(pull_q_, storage_offset(v.dx, v.dy, v.dz));
+      if (!grid_->blocked(ref)) continue;
+      if (!better(pull_q_, pull_best_, dd, ref)) continue;
+      pull_best_ = encode(v.dx, v.dy, v.dz, dd);
+      pull_ref_ = ref;
+    }
+    if (pull_k_ >= corrections_n_) {
+      pull_active_ = false;
+      finish_pull(changed);
     }
   }
 
   template <class F>
-  void stamp(const Cell& c, F&& changed) noexcept {
-    for_ball(c, [&](const Cell& q, std::int32_t d2) {
-      const std::uint32_t qi = grid_->index(q);
-      if (d2 < d2_[qi]) {
-        d2_[qi] = static_cast<std::uint8_t>(d2);
-        changed(qi);
-      }
-    });
+  void finish_pull(F& changed) noexcept {
+    const std::uint32_t q = pull_q_;
+    if (grid_->blocked(q)) return;
+    if (pull_best_ != kFarCode && !grid_->blocked(pull_ref_)) {
+      push(q | kPullTag);  // its obstacle went away meanwhile: pull again
+      return;
+    }
+    if (pull_best_ == code_[q]) return;
+    set_code(q, pull_best_, changed);
+    if (pull_best_ != kFarCode) push(q);
   }
 
-  std::uint8_t recompute(const Cell& q) const noexcept {
-    std::int32_t best = kFar;
-    for_ball(q, [&](const Cell& o, std::int32_t d2) {
-      if (d2 < best && grid_->blocked(grid_->index(o))) best = d2;
-    });
-    return static_cast<std::uint8_t>(best);
+  // ---- seeds -----------------------------------------------------------------
+  template <class F>
+  void start_job(std::uint32_t o, bool freed, F& changed) noexcept {
+    job_o_ = o;
+    job_k_ = 0;
+    job_cell_ = grid_->cell(o);
+    if (freed) {
+      job_ = Job::kScan;
+      return;
+    }
+    if (!grid_->blocked(o)) return;  // freed again since: its own seed follows
+    set_code(o, 0, changed);
+    push(o);
+    if (rebuild_phase_ == 0 && corrections_n_ != 0) job_ = Job::kStampCorrections;
   }
+
+  template <class F>
+  void job_unit(F& changed) noexcept {
+    const std::uint32_t end = job_k_ + kReadsPerUnit;
+    if (job_ == Job::kScan) {
+      // clear every cell whose reference is job_o_ (the cell at offset -w
+      // from it holds the code of w)
+      const bool reblocked = grid_->blocked(job_o_);
+      for (; job_k_ < ball_n_ && job_k_ < end; ++job_k_) {
+        const Offset& w = ball_[job_k_];
+        const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
+        if (!inside(t)) continue;
+        if (job_k_ == 0 && reblocked) continue;
+        const std::uint32_t q = add(job_o_, storage_offset(w.dx, w.dy, w.dz));
+        if (code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
+        set_code(q, kFarCode, changed);
+        push(q | kPullTag);
+        if (rebuild_phase_ != 0) return;
+      }
+      if (job_k_ >= ball_n_) job_ = Job::kNone;
+      return;
+    }
+    // stamp the correction offsets: cells q = o - v whose nearest may be o
+    const auto* const table = corrections();
+    for (; job_k_ < corrections_n_ && job_k_ < end; ++job_k_) {
+      const auto& v = table[job_k_];
+      const Cell t{job_cell_.x - v.dx, job_cell_.y - v.dy, job_cell_.z - v.dz};
+      if (!inside(t)) continue;
+      const std::uint32_t q = add(job_o_, -storage_offset(v.dx, v.dy, v.dz));
+      if (grid_->blocked(q)) continue;
+      if (!better(q, code_[q], v.d2, job_o_)) continue;
+      set_code(q, encode(v.dx, v.dy, v.dz, v.d2), changed);
+      push(q);
+      if (rebuild_phase_ != 0) return;
+    }
+    if (job_k_ >= corrections_n_) job_ = Job::kNone;
+  }
+
+  // ---- rebuild: reset every cell, then stamp every obstacle's ball -----------
+  void start_rebuild() noexcept {
+    clear_work();
+    seed_head_ = 0;
+    seed_count_ = 0;
+    rebuild_phase_ = 1;
+    rebuild_i_ = 0;
+    rebuild_k_ = 0;
+    ++rebuilds_;
+  }
+
+  template <class F>
+  std::uint32_t rebuild_unit(F&& changed) noexcept {
+    const std::uint32_t n = grid_->storage_cells();
+    if (rebuild_phase_ == 1) {
+      const std::uint32_t end = rebuild_i_ + kReadsPerUnit;
+      for (; rebuild_i_ < n && rebuild_i_ < end; ++rebuild_i_) {
+        const Cell c = grid_->cell(rebuild_i_);
+        if (!inside(c)) continue;
+        set_code(rebuild_i_, grid_->blocked(rebuild_i_) ? std::uint16_t{0} : kFarCode, changed);
+      }
+      if (rebuild_i_ >= n) {
+        rebuild_phase_ = 2;
+        rebuild_i_ = 0;
+        rebuild_k_ = 0;
+      }
+      return 1;
+    }
+    // phase 2: up to kReadsPerUnit cells skipped or ball entries stamped
+    std::uint32_t budget = kReadsPerUnit;
+    while (budget != 0 && rebuild_i_ < n) {
+      const std::uint32_t o = rebuild_i_;
+      const Cell c = grid_->cell(o);
+      if (rebuild_k_ == 0 && (!inside(c) || !grid_->blocked(o))) {
+        ++rebuild_i_;
+        --budget;
+        continue;
+      }
+      for (; rebuild_k_ < ball_n_ && budget != 0; ++rebuild_k_, --budget) {
+        const Offset& w = ball_[rebuild_k_];
+        const Cell t{c.x + w.dx, c.y + w.dy, c.z + w.dz};
+        if (!inside(t)) continue;
+        const std::uint32_t q = add(o, storage_offset(w.dx, w.dy, w.dz));
+        if (grid_->blocked(q) && rebuild_k_ != 0) continue;
+        if (rebuild_k_ == 0) {
+          if (code_[q] != 0) set_code(q, 0, changed);
+          continue;
+        }
+        if (!better(q, code_[q], w.d2, o)) continue;
+        set_code(q, encode(-w.dx, -w.dy, -w.dz, w.d2), changed);
+      }
+      if (rebuild_k_ >= ball_n_) {
+        rebuild_k_ = 0;
+        ++rebuild_i_;
+      }
+    }
+    if (rebuild_i_ >= n) rebuild_phase_ = 0;
+    return 1;
+  }
+
+  static constexpr std::int32_t kMaxD2 = 225;
 
   const Grid<kDim>* grid_ = nullptr;
-  std::uint8_t* d2_ = nullptr;
+  std::uint16_t* code_ = nullptr;
+  Offset* ball_ = nullptr;
+  std::uint8_t* rank_ = nullptr;
+  std::uint32_t start_[kMaxD2 + 2] = {};
+  std::uint32_t ball_n_ = 0;
+  std::uint32_t corrections_n_ = 0;
   std::int32_t radius_ = 0;
   std::int32_t r2_max_ = 0;
+  std::int32_t side_ = 1;
+  std::int32_t pw_ = 0;
+  std::int32_t plane_ = 0;
+  // work queue (ring): offers (cell) and pulls (cell | kPullTag)
+  std::uint32_t* queue_ = nullptr;
+  std::uint32_t queue_cap_ = 0;
+  std::uint32_t work_head_ = 0;
+  std::uint32_t work_count_ = 0;
+  // noted changes (ring): cell | kFreedTag
   std::uint32_t* seeds_ = nullptr;
+  std::uint32_t seed_head_ = 0;
   std::uint32_t seed_count_ = 0;
-  bool rebuild_pending_ = false;
+  // the seed in progress (correction stamp or ball scan)
+  Job job_ = Job::kNone;
+  std::uint32_t job_o_ = 0;
+  std::uint32_t job_k_ = 0;
+  Cell job_cell_{};
+  // the pull in progress (its correction offsets)
+  bool pull_active_ = false;
+  std::uint32_t pull_q_ = 0;
+  std::uint16_t pull_best_ = kFarCode;
+  std::uint32_t pull_ref_ = 0;
+  std::uint32_t pull_k_ = 0;
+  Cell pull_cell_{};
+  // rebuild: phase 1 resets, phase 2 stamps; 0 = none
+  std::uint8_t rebuild_phase_ = 0;
+  std::uint32_t rebuild_i_ = 0;
+  std::uint32_t rebuild_k_ = 0;
+  std::uint32_t rebuilds_ = 0;
 };
 
 }  // namespace auvplan
