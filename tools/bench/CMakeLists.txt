@@ -21,11 +21,23 @@ target_link_libraries(auvplan-profile-plan PRIVATE auvplan::core auvplan_port_li
 target_compile_options(auvplan-profile-plan PRIVATE -g)
 auvplan_warnings(auvplan-profile-plan)
 
-# auvplan-distance-field-bench: the incremental distance-field update for a
-# 4x4x4 block in 128^3 (issue 3 target: < 0.1 ms, only cells within r_max).
+# auvplan-distance-field-bench: incremental distance-field updates (4x4x4
+# block in 128^3 at r_max 3 and 15, one isolated cell in 128x128x32 at 15),
+# side by side with DynamicEDT3D (libdynamicedt3d-dev) when it is installed;
+# only this program links it. docs/performance.md.
 add_executable(auvplan-distance-field-bench distance_field_bench.cpp)
 target_link_libraries(auvplan-distance-field-bench PRIVATE auvplan::core auvplan_port_linux)
 auvplan_warnings(auvplan-distance-field-bench)
+find_package(dynamicEDT3D QUIET)
+if(dynamicEDT3D_FOUND)
+  target_include_directories(auvplan-distance-field-bench SYSTEM PRIVATE
+                             ${DYNAMICEDT3D_INCLUDE_DIRS})
+  target_link_libraries(auvplan-distance-field-bench PRIVATE ${DYNAMICEDT3D_LIBRARIES})
+  target_compile_definitions(auvplan-distance-field-bench PRIVATE AUVPLAN_HAVE_DYNAMICEDT3D)
+else()
+  message(WARNING "DynamicEDT3D not found (libdynamicedt3d-dev): "
+                  "auvplan-distance-field-bench runs without the side-by-side comparison")
+endif()
 
 # auvplan-core-bench: Google Benchmark timings of the core planner (first
 # plan, incremental replan, 3D first plan) and its memory per cell.

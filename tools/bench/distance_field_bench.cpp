@@ -1,82 +1,234 @@
-// Distance-field update cost (issue 3 target): a 4x4x4 block appears in a
-// 128^3 map with 20% random obstacles and r_max = 3. Prints the median and
-// worst update time over 200 blocks, the most cells changed by one block,
-// and whether any changed cell lay farther than r_max from the block (it
-// must not).
-//   BUILD/tools/bench/auvplan-distance-field-bench
+// Incremental distance-field updates, side by side with DynamicEDT3D (Lau,
+// Sprunk, Burgard; Debian libdynamicedt3d-dev) when CMake found it.
+//
+// Workloads (one run, the same map and the same change for both):
+//   box:   a 4x4x4 block added, then removed, in an empty 128^3 map and in a
+//          128^3 map with 20% random obstacles, r_max 3 and 15;
+//   cell:  one isolated cell blocked, then freed, in an empty 128x128x32 map
+//          at r_max 15 (the worst case of the old stamp/rescan: 0.5-0.8 s).
+// Per update: median and max wall time over the repeats (each repeat at a
+// new random place), the cells whose distance changed, the repair units
+// used, and ours / theirs. Each repeat also checks that both fields agree
+// on every cell within r_max + 2 of the change (the check is not timed).
+// DynamicEDT3D takes its limit as a squared distance in cells
+// (DynamicEDT3D(maxdist_squared)); it is given floor(r_max^2), our limit, and
+// update(false) (no float distances: we keep none either).
+//   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N]
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
 #include "auvplan/core/distance_field.h"
 #include "auvplan/core/grid.h"
 
+#ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+#include <dynamicEDT3D/dynamicEDT3D.h>
+#endif
+
 namespace {
 
 using auvplan::Arena;
 using auvplan::Cell;
 using auvplan::Dims;
+using Clock = std::chrono::steady_clock;
 
-constexpr int kSide = 128;
-constexpr int kBlock = 4;
-constexpr double kRMax = 3.0;
+double micros(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
 
-int box_gap(int v, int lo, int hi) { return std::max({lo - v, 0, v - hi}); }
+struct Stats {
+  std::vector<double> ours;
+  std::vector<double> theirs;
+  std::size_t cells = 0;  // most cells changed by one update
+  std::uint32_t units = 0;
+  int mismatches = 0;
+  void print(const char* what) {
+    std::sort(ours.begin(), ours.end());
+    std::printf("  %-8s ours   median %9.1f us  max %9.1f us  cells<=%zu units<=%u\n", what,
+                ours[ours.size() / 2], ours.back(), cells, units);
+    if (theirs.empty()) return;
+    std::sort(theirs.begin(), theirs.end());
+    const double mo = ours[ours.size() / 2];
+    const double mt = theirs[theirs.size() / 2];
+    std::printf("  %-8s theirs median %9.1f us  max %9.1f us  ours/theirs %.2f (max %.2f)%s\n", "",
+                mt, theirs.back(), mo / mt, ours.back() / theirs.back(),
+                mismatches != 0 ? "  DIFFERENT DISTANCES" : "");
+  }
+};
+
+class Bench {
+ public:
+  Bench(const Dims& dims, double r_max, double density, unsigned seed)
+      : dims_(dims), r_max_(r_max), rng_(seed) {
+    memory_.resize(auvplan::Grid<3>::bytes_required(dims) +
+                   auvplan::DistanceField<3>::bytes_required(dims, r_max));
+    Arena arena(memory_.data(), memory_.size());
+    ok_ = grid_.init(arena, dims, false) == auvplan::Status::kOk;
+    std::bernoulli_distribution blocked(density);
+    if (density > 0.0) {
+      for (int z = 0; z < dims.depth; ++z)
+        for (int y = 0; y < dims.height; ++y)
+          for (int x = 0; x < dims.width; ++x)
+            if (blocked(rng_)) (void)grid_.set_blocked(Cell{x, y, z}, true);
+    }
+    ok_ = ok_ && field_.init(arena, grid_, r_max) == auvplan::Status::kOk;
+#ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+    theirs_ = std::make_unique<DynamicEDT3D>(auvplan::DistanceField<3>::r2_of(r_max));
+    theirs_->initializeEmpty(dims.width, dims.height, dims.depth, true);
+    for (int z = 0; z < dims.depth; ++z)
+      for (int y = 0; y < dims.height; ++y)
+        for (int x = 0; x < dims.width; ++x)
+          if (grid_.blocked(grid_.index(Cell{x, y, z}))) theirs_->occupyCell(x, y, z);
+    theirs_->update(false);
+#endif
+  }
+  bool ok() const { return ok_; }
+
+  /// Sets the box [lo, lo + side) to `blocked` in both fields, timed.
+  void change(const Cell& lo, int side, bool blocked, Stats& s) {
+    std::vector<std::uint32_t> cells;
+    for (int z = lo.z; z < lo.z + side; ++z)
+      for (int y = lo.y; y < lo.y + side; ++y)
+        for (int x = lo.x; x < lo.x + side; ++x) {
+          const std::uint32_t i = grid_.index(Cell{x, y, z});
+          if (grid_.blocked(i) != blocked) cells.push_back(i);
+        }
+    std::size_t changed = 0;
+    const auto t0 = Clock::now();
+    for (const std::uint32_t i : cells) {
+      (void)grid_.set_blocked(grid_.cell(i), blocked);
+      if (blocked) {
+        field_.note_blocked(i);
+      } else {
+        field_.note_freed(i);
+      }
+    }
+    std::uint32_t units = 0;
+    while (field_.repair_pending())
+      units += field_.repair(0xFFFFFFFFU, [&](std::uint32_t) { ++changed; });
+    const auto t1 = Clock::now();
+    s.ours.push_back(micros(t0, t1));
+    s.cells = std::max(s.cells, changed);
+    s.units = std::max(s.units, units);
+#ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+    const auto t2 = Clock::now();
+    for (const std::uint32_t i : cells) {
+      const Cell c = grid_.cell(i);
+      if (blocked) {
+        theirs_->occupyCell(c.x, c.y, c.z);
+      } else {
+        theirs_->clearCell(c.x, c.y, c.z);
+      }
+    }
+    theirs_->update(false);
+    const auto t3 = Clock::now();
+    s.theirs.push_back(micros(t2, t3));
+    s.mismatches += compare(lo, side);
+#else
+    (void)side;
+#endif
+  }
+
+  Cell random_corner(int side) {
+    const int m = static_cast<int>(r_max_) + 3;
+    std::uniform_int_distribution<int> x(m, dims_.width - m - side);
+    std::uniform_int_distribution<int> y(m, dims_.height - m - side);
+    std::uniform_int_distribution<int> z(std::min(m, dims_.depth / 2 - 1),
+                                         std::max(dims_.depth - m - side, dims_.depth / 2));
+    return Cell{x(rng_), y(rng_), z(rng_)};
+  }
+
+ private:
+#ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+  int compare(const Cell& lo, int side) const {
+    const int r = static_cast<int>(r_max_) + 2;
+    const int r2 = auvplan::DistanceField<3>::r2_of(r_max_);
+    int bad = 0;
+    for (int z = std::max(0, lo.z - r); z < std::min(dims_.depth, lo.z + side + r); ++z)
+      for (int y = std::max(0, lo.y - r); y < std::min(dims_.height, lo.y + side + r); ++y)
+        for (int x = std::max(0, lo.x - r); x < std::min(dims_.width, lo.x + side + r); ++x) {
+          const int mine = field_.d2(grid_.index(Cell{x, y, z}));
+          const int theirs = theirs_->getSQCellDistance(x, y, z);
+          const bool mine_far = mine == auvplan::DistanceField<3>::kFar;
+          const bool theirs_far = theirs < 0 || theirs > r2;
+          if (mine_far != theirs_far || (!mine_far && mine != theirs)) ++bad;
+        }
+    return bad;
+  }
+  std::unique_ptr<DynamicEDT3D> theirs_;
+#endif
+
+  Dims dims_;
+  double r_max_;
+  std::mt19937 rng_;
+  std::vector<std::uint8_t> memory_;
+  auvplan::Grid<3> grid_;
+  auvplan::DistanceField<3> field_;
+  bool ok_ = false;
+};
+
+int run_box(const Dims& dims, double r_max, double density, int repeats) {
+  Bench b(dims, r_max, density, 7);
+  if (!b.ok()) return 1;
+  std::printf("%dx%dx%d, %.0f%% obstacles, r_max %.0f: 4x4x4 block, %d repeats\n", dims.width,
+              dims.height, dims.depth, density * 100.0, r_max, repeats);
+  Stats add;
+  Stats remove;
+  for (int k = 0; k < repeats; ++k) {
+    const Cell lo = b.random_corner(4);
+    b.change(lo, 4, true, add);
+    b.change(lo, 4, false, remove);
+  }
+  add.print("add");
+  remove.print("remove");
+  return add.mismatches + remove.mismatches != 0 ? 1 : 0;
+}
+
+int run_cell(int repeats) {
+  const Dims dims{128, 128, 32};
+  Bench b(dims, 15.0, 0.0, 11);
+  if (!b.ok()) return 1;
+  std::printf("128x128x32, empty, r_max 15: one isolated cell, %d repeats\n", repeats);
+  Stats block;
+  Stats freed;
+  for (int k = 0; k < repeats; ++k) {
+    const Cell c = b.random_corner(1);
+    b.change(c, 1, true, block);
+    b.change(c, 1, false, freed);
+  }
+  block.print("block");
+  freed.print("free");
+  return block.mismatches + freed.mismatches != 0 ? 1 : 0;
+}
 
 }  // namespace
 
-int main() {
-  const Dims dims{kSide, kSide, kSide};
-  std::vector<std::uint8_t> memory(auvplan::Grid<3>::bytes_required(dims) +
-                                   auvplan::DistanceField<3>::bytes_required(dims));
-  Arena arena(memory.data(), memory.size());
-  auvplan::Grid<3> grid;
-  if (grid.init(arena, dims, false) != auvplan::Status::kOk) return 1;
-  std::mt19937 rng(7);
-  std::uniform_int_distribution<int> any(0, kSide - 1);
-  std::bernoulli_distribution blocked(0.2);
-  for (int z = 0; z < kSide; ++z)
-    for (int y = 0; y < kSide; ++y)
-      for (int x = 0; x < kSide; ++x)
-        if (blocked(rng)) (void)grid.set_blocked(Cell{x, y, z}, true);
-  auvplan::DistanceField<3> field;
-  if (field.init(arena, grid, kRMax) != auvplan::Status::kOk) return 1;
-
-  std::uniform_int_distribution<int> corner(8, kSide - 8 - kBlock);
-  std::vector<double> micros;
-  std::size_t most_changed = 0;
-  bool outside = false;
-  for (int rep = 0; rep < 200; ++rep) {
-    const Cell lo{corner(rng), corner(rng), corner(rng)};
-    std::size_t changed = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int z = 0; z < kBlock; ++z)
-      for (int y = 0; y < kBlock; ++y)
-        for (int x = 0; x < kBlock; ++x) {
-          const Cell c{lo.x + x, lo.y + y, lo.z + z};
-          const std::uint32_t i = grid.index(c);
-          if (grid.blocked(i)) continue;
-          (void)grid.set_blocked(c, true);
-          field.on_blocked(i, [&](std::uint32_t q) {
-            ++changed;
-            const Cell p = grid.cell(q);
-            const int dx = box_gap(p.x, lo.x, lo.x + kBlock - 1);
-            const int dy = box_gap(p.y, lo.y, lo.y + kBlock - 1);
-            const int dz = box_gap(p.z, lo.z, lo.z + kBlock - 1);
-            if (dx * dx + dy * dy + dz * dz > 9) outside = true;
-          });
-        }
-    const auto t1 = std::chrono::steady_clock::now();
-    micros.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
-    most_changed = std::max(most_changed, changed);
+int main(int argc, char** argv) {
+  int repeats = 50;
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::max(1, std::atoi(argv[i + 1]));
   }
-  std::sort(micros.begin(), micros.end());
+#ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+  std::printf("DynamicEDT3D: linked (maxdist_squared = floor(r_max^2), update(false))\n");
+#else
   std::printf(
-      "distance field, 4x4x4 block in 128^3 (20%% obstacles, r_max 3), 200 blocks:\n"
-      "  median %.1f us, max %.1f us, most cells changed %zu, any beyond r_max: %s\n",
-      micros[micros.size() / 2], micros.back(), most_changed, outside ? "YES" : "no");
-  return outside ? 1 : 0;
+      "**********************************************************************\n"
+      "* DynamicEDT3D NOT FOUND at configure time: no side-by-side figures. *\n"
+      "* Install libdynamicedt3d-dev and re-run cmake.                      *\n"
+      "**********************************************************************\n");
+#endif
+  int bad = 0;
+  const Dims cube{128, 128, 128};
+  bad += run_box(cube, 3.0, 0.0, repeats);
+  bad += run_box(cube, 3.0, 0.2, repeats);
+  bad += run_box(cube, 15.0, 0.0, repeats);
+  bad += run_cell(repeats);
+  if (bad != 0) std::printf("FIELDS DIFFER from DynamicEDT3D in %d workloads\n", bad);
+  return bad != 0 ? 1 : 0;
 }

@@ -283,15 +283,19 @@ void run_interleaved(const Dims& dims, double r_max, std::uint64_t seed, double 
   ASSERT_EQ(s.mismatches(first), 0) << "r_max=" << r_max << " seed=" << seed << ": " << first;
 }
 
+// Seed 0xD15D2008 (2D, r_max 15) caught a cell blocked and freed again
+// before its blocked seed ran: it kept its old value and took no offers.
 TEST(CostDistanceField, NotesBetweenSlices) {
   std::uint64_t seed = 0xD15D2000ULL;
-  for (const double r : {1.5, 3.0, 6.0, 13.5, 15.0}) {
-    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.05);
-    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.3);
-  }
-  for (const double r : {1.5, 3.0, 7.5, 10.0}) {
-    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.04);
-    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.25);
+  for (int rep = 0; rep < 6; ++rep) {
+    for (const double r : {1.5, 3.0, 6.0, 13.5, 15.0}) {
+      run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.05);
+      run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.3);
+    }
+    for (const double r : {1.5, 3.0, 7.5, 10.0}) {
+      run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.04);
+      run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.25);
+    }
   }
 }
 

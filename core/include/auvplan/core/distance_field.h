@@ -110,6 +110,7 @@ class DistanceField {
       return Status::kCapacityExceeded;
     }
     build_tables();
+    small_index_ = grid.storage_cells() < kNoCorrectionTag;
     corrections_n_ = 0;
     const auto* const table = corrections();
     const std::uint32_t total = kDim == 2 ? sizeof(distance_field_detail::kCorrections2) /
@@ -154,12 +155,17 @@ class DistanceField {
       } else if (pull_active_) {
         pull_corrections(changed);
         ++used;
+      } else if (job_ == Job::kNone && seed_count_ != 0 &&
+                 (seeds_[seed_head_] & kFreedTag) == 0U) {
+        // blocked seeds start at once: their waves then run together
+        next_seed(changed);
+        ++used;
       } else if (work_count_ != 0) {
         const std::uint32_t e = queue_[work_head_];
         work_head_ = work_head_ + 1U == queue_cap_ ? 0U : work_head_ + 1U;
         --work_count_;
         if ((e & kPullTag) != 0U) {
-          pull(e & ~kPullTag, changed);
+          pull(e & ~(kPullTag | kNoCorrectionTag), (e & kNoCorrectionTag) == 0U, changed);
         } else {
           offer(e, changed);
         }
@@ -168,10 +174,7 @@ class DistanceField {
         job_unit(changed);
         ++used;
       } else if (seed_count_ != 0) {
-        const std::uint32_t e = seeds_[seed_head_];
-        seed_head_ = seed_head_ + 1U == kSeedCapacity ? 0U : seed_head_ + 1U;
-        --seed_count_;
-        start_job(e & ~kFreedTag, (e & kFreedTag) != 0U, changed);
+        next_seed(changed);
         ++used;
       } else {
         break;
@@ -204,9 +207,14 @@ class DistanceField {
     std::int8_t dz;
     std::uint8_t d2;
   };
-  enum class Job : std::uint8_t { kNone, kStampCorrections, kScan };
+  enum class Job : std::uint8_t { kNone, kStampCorrections, kRegion, kScan };
   static constexpr std::uint32_t kFreedTag = 0x80000000U;
   static constexpr std::uint32_t kPullTag = 0x80000000U;
+  /// On a pull: the region of its freed cell holds no other obstacle (used
+  /// only when every storage index is below 2^30).
+  static constexpr std::uint32_t kNoCorrectionTag = 0x40000000U;
+  static std::int32_t max_(std::int32_t a, std::int32_t b) noexcept { return a > b ? a : b; }
+  static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
   using MT = MoveTable<kDim>;
 
   static const distance_field_detail::CorrectionOffset* corrections() noexcept {
@@ -338,7 +346,7 @@ class DistanceField {
   // ---- raise: a cleared cell q takes the best valid obstacle of its
   // neighbours, then the correction offsets (pull_corrections) ----------------
   template <class F>
-  void pull(std::uint32_t q, F& changed) noexcept {
+  void pull(std::uint32_t q, bool with_corrections, F& changed) noexcept {
     if (grid_->blocked(q)) return;
     std::uint16_t best = code_[q];
     std::uint32_t best_ref = 0;
@@ -367,7 +375,7 @@ class DistanceField {
     pull_ref_ = best_ref;
     pull_k_ = 0;
     pull_cell_ = grid_->cell(q);
-    pull_active_ = corrections_n_ != 0;
+    pull_active_ = with_corrections && corrections_n_ != 0;
     if (!pull_active_) finish_pull(changed);
   }
 
@@ -411,12 +419,30 @@ class DistanceField {
 
   // ---- seeds -----------------------------------------------------------------
   template <class F>
+  void next_seed(F& changed) noexcept {
+    const std::uint32_t e = seeds_[seed_head_];
+    seed_head_ = seed_head_ + 1U == kSeedCapacity ? 0U : seed_head_ + 1U;
+    --seed_count_;
+    start_job(e & ~kFreedTag, (e & kFreedTag) != 0U, changed);
+  }
+
+  template <class F>
   void start_job(std::uint32_t o, bool freed, F& changed) noexcept {
     job_o_ = o;
     job_k_ = 0;
     job_cell_ = grid_->cell(o);
     if (freed) {
-      job_ = Job::kScan;
+      // first look for obstacles within 2 r (Chebyshev) of o: if none, no
+      // cell this scan clears can need a correction offset
+      job_ = corrections_n_ != 0 && small_index_ ? Job::kRegion : Job::kScan;
+      job_corrections_ = corrections_n_ != 0;
+      const Dims& dm = grid_->dims();
+      const std::int32_t h = 2 * radius_;
+      region_lo_ = Cell{max_(job_cell_.x - h, 0), max_(job_cell_.y - h, 0),
+                        max_(job_cell_.z - h, 0)};
+      region_hi_ = Cell{min_(job_cell_.x + h, dm.width - 1), min_(job_cell_.y + h, dm.height - 1),
+                        min_(job_cell_.z + h, dm.depth - 1)};
+      region_at_ = region_lo_;
       return;
     }
     if (!grid_->blocked(o)) return;  // freed again since: its own seed follows
@@ -428,6 +454,28 @@ class DistanceField {
   template <class F>
   void job_unit(F& changed) noexcept {
     const std::uint32_t end = job_k_ + kReadsPerUnit;
+    if (job_ == Job::kRegion) {
+      // kReadsPerUnit grid bits of the region, row by row
+      for (std::uint32_t k = 0; k < kReadsPerUnit; ++k) {
+        const std::uint32_t i = grid_->index(region_at_);
+        if (i != job_o_ && grid_->blocked(i)) {
+          job_ = Job::kScan;  // an obstacle nearby: pulls check corrections
+          return;
+        }
+        if (++region_at_.x > region_hi_.x) {
+          region_at_.x = region_lo_.x;
+          if (++region_at_.y > region_hi_.y) {
+            region_at_.y = region_lo_.y;
+            if (++region_at_.z > region_hi_.z) {
+              job_corrections_ = false;  // none: the cleared cells skip them
+              job_ = Job::kScan;
+              return;
+            }
+          }
+        }
+      }
+      return;
+    }
     if (job_ == Job::kScan) {
       // clear every cell whose reference is job_o_ (the cell at offset -w
       // from it holds the code of w)
@@ -438,9 +486,11 @@ class DistanceField {
         if (!inside(t)) continue;
         if (job_k_ == 0 && reblocked) continue;
         const std::uint32_t q = add(job_o_, storage_offset(w.dx, w.dy, w.dz));
-        if (code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
+        // o itself is always recomputed: while blocked it took no offers, and
+        // if its blocked seed came too late it never held 0
+        if (job_k_ != 0 && code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
         set_code(q, kFarCode, changed);
-        push(q | kPullTag);
+        push(q | kPullTag | (job_corrections_ ? 0U : kNoCorrectionTag));
         if (rebuild_phase_ != 0) return;
       }
       if (job_k_ >= ball_n_) job_ = Job::kNone;
@@ -550,6 +600,11 @@ class DistanceField {
   std::uint32_t job_o_ = 0;
   std::uint32_t job_k_ = 0;
   Cell job_cell_{};
+  bool job_corrections_ = true;
+  bool small_index_ = false;  ///< storage indices < 2^30 (kNoCorrectionTag usable)
+  Cell region_lo_{};
+  Cell region_hi_{};
+  Cell region_at_{};
   // the pull in progress (its correction offsets)
   bool pull_active_ = false;
   std::uint32_t pull_q_ = 0;
