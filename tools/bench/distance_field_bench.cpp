@@ -89,6 +89,7 @@ class Bench {
 #endif
   }
   bool ok() const { return ok_; }
+  std::uint32_t rebuilds() const { return field_.rebuilds(); }
 
   /// Sets the box [lo, lo + side) to `blocked` in both fields, timed.
   void change(const Cell& lo, int side, bool blocked, Stats& s) {
@@ -156,12 +157,22 @@ class Bench {
           const int mine = field_.d2(grid_.index(Cell{x, y, z}));
           const int theirs = theirs_->getSQCellDistance(x, y, z);
           const bool mine_far = mine == auvplan::DistanceField<3>::kFar;
+          // DynamicEDT3D saturates at maxdist_squared: r2 there is "r2 or far"
           const bool theirs_far = theirs < 0 || theirs > r2;
-          if (mine_far != theirs_far || (!mine_far && mine != theirs)) ++bad;
+          if (theirs == r2 && (mine_far || mine == r2)) continue;
+          if (mine_far != theirs_far || (!mine_far && mine != theirs)) {
+            if (bad == 0 && !reported_) {
+              std::printf("  first difference at (%d,%d,%d): ours %d, DynamicEDT3D %d\n", x, y, z,
+                          mine, theirs);
+              reported_ = true;
+            }
+            ++bad;
+          }
         }
     return bad;
   }
   std::unique_ptr<DynamicEDT3D> theirs_;
+  mutable bool reported_ = false;
 #endif
 
   Dims dims_;
@@ -187,6 +198,7 @@ int run_box(const Dims& dims, double r_max, double density, int repeats) {
   }
   add.print("add");
   remove.print("remove");
+  if (b.rebuilds() > 1) std::printf("  (%u queue-overflow rebuilds)\n", b.rebuilds() - 1);
   return add.mismatches + remove.mismatches != 0 ? 1 : 0;
 }
 
@@ -204,6 +216,7 @@ int run_cell(int repeats) {
   }
   block.print("block");
   freed.print("free");
+  if (b.rebuilds() > 1) std::printf("  (%u queue-overflow rebuilds)\n", b.rebuilds() - 1);
   return block.mismatches + freed.mismatches != 0 ? 1 : 0;
 }
 

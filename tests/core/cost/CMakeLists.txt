@@ -35,3 +35,14 @@ auvplan_cost_test(cost_alloc_test cost_alloc_test.cpp HEAVY)
 target_link_libraries(cost_alloc_test PRIVATE auvplan_test_counting_alloc)
 target_compile_definitions(cost_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 auvplan_cost_test(cost_regression_test regression_test.cpp)
+
+# The exactness lemma behind the distance field's correction table, and the
+# adversarial maps behind it (its own main: --full, --print-table).
+add_executable(cost_distance_field_lemma_test distance_field_lemma_test.cpp cost_test_panic.cpp)
+target_link_libraries(cost_distance_field_lemma_test PRIVATE auvplan::core GTest::gtest)
+auvplan_warnings(cost_distance_field_lemma_test)
+add_test(NAME cost.cost_distance_field_lemma_test COMMAND cost_distance_field_lemma_test)
+set_tests_properties(cost.cost_distance_field_lemma_test PROPERTIES LABELS "cost")
+add_test(NAME cost.cost_distance_field_lemma_full
+  COMMAND cost_distance_field_lemma_test --full --gtest_filter=*Table3D*)
+set_tests_properties(cost.cost_distance_field_lemma_full PROPERTIES LABELS "cost;heavy")

@@ -69,10 +69,12 @@ class DistanceField {
         for (std::int32_t x = -r; x <= r; ++x) n += x * x + y * y + z * z <= r2 ? 1U : 0U;
     return n;
   }
-  /// Entries of the work queue: one ball plus 256. A repair that needs more
-  /// (many changes far apart, or one large box) falls back to a rebuild.
+  /// Entries of the work queue: two balls plus 1024. Blocked seeds start at
+  /// once only while the queue is less than a quarter full, freed seeds one
+  /// at a time, so it holds about the fronts of a few waves; a repair that
+  /// needs more falls back to a rebuild (rebuilds() counts them).
   static constexpr std::uint32_t queue_capacity(double r_max) noexcept {
-    return ball_count(r_max) + 256U;
+    return 2U * ball_count(r_max) + 1024U;
   }
 
   static constexpr std::size_t bytes_required(const Dims& dims,
@@ -156,7 +158,7 @@ class DistanceField {
         pull_corrections(changed);
         ++used;
       } else if (job_ == Job::kNone && seed_count_ != 0 &&
-                 (seeds_[seed_head_] & kFreedTag) == 0U) {
+                 (seeds_[seed_head_] & kFreedTag) == 0U && work_count_ < queue_cap_ / 4U) {
         // blocked seeds start at once: their waves then run together
         next_seed(changed);
         ++used;
@@ -329,13 +331,13 @@ class DistanceField {
     const std::uint32_t ref = add(s, storage_offset(o.dx, o.dy, o.dz));
     if (!grid_->blocked(ref)) return;  // stale: the freed cell's scan clears s
     for (int d = 0; d < kMoves; ++d) {
-      const std::uint32_t n = grid_->neighbour(s, d);
-      if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
       const std::int32_t x = o.dx - MT::kTable.dx[d];
       const std::int32_t y = o.dy - MT::kTable.dy[d];
       const std::int32_t z = o.dz - MT::kTable.dz[d];
       const std::int32_t dd = x * x + y * y + z * z;
       if (dd > r2_max_) continue;
+      const std::uint32_t n = grid_->neighbour(s, d);
+      if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
       if (!better(n, code_[n], dd, ref)) continue;
       set_code(n, encode(x, y, z, dd), changed);
       push(n);
@@ -431,6 +433,13 @@ class DistanceField {
     job_o_ = o;
     job_k_ = 0;
     job_cell_ = grid_->cell(o);
+    {
+      const Dims& dm = grid_->dims();
+      const std::int32_t r = radius_;
+      job_interior_ = job_cell_.x >= r && job_cell_.y >= r && job_cell_.x < dm.width - r &&
+                      job_cell_.y < dm.height - r &&
+                      (kDim == 2 || (job_cell_.z >= r && job_cell_.z < dm.depth - r));
+    }
     if (freed) {
       // first look for obstacles within 2 r (Chebyshev) of o: if none, no
       // cell this scan clears can need a correction offset
@@ -480,10 +489,13 @@ class DistanceField {
       // clear every cell whose reference is job_o_ (the cell at offset -w
       // from it holds the code of w)
       const bool reblocked = grid_->blocked(job_o_);
+      const bool interior = job_interior_;
       for (; job_k_ < ball_n_ && job_k_ < end; ++job_k_) {
         const Offset& w = ball_[job_k_];
-        const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
-        if (!inside(t)) continue;
+        if (!interior) {
+          const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
+          if (!inside(t)) continue;
+        }
         if (job_k_ == 0 && reblocked) continue;
         const std::uint32_t q = add(job_o_, storage_offset(w.dx, w.dy, w.dz));
         // o itself is always recomputed: while blocked it took no offers, and
@@ -601,6 +613,7 @@ class DistanceField {
   std::uint32_t job_k_ = 0;
   Cell job_cell_{};
   bool job_corrections_ = true;
+  bool job_interior_ = false;  ///< the seed's r-box lies inside the grid
   bool small_index_ = false;  ///< storage indices < 2^30 (kNoCorrectionTag usable)
   Cell region_lo_{};
   Cell region_hi_{};
