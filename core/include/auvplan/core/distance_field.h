@@ -293,7 +293,12 @@ class DistanceField {
     if ((old >> 8U) != (c >> 8U)) changed(q);
   }
 
+  static bool in_box(const Cell& c, const Cell& lo, const Cell& hi) noexcept {
+    return c.x >= lo.x && c.y >= lo.y && c.z >= lo.z && c.x <= hi.x && c.y <= hi.y && c.z <= hi.z;
+  }
+
   void note(std::uint32_t i, bool freed) noexcept {
+    if (!freed) clean_valid_ = false;
     if (seed_count_ == kSeedCapacity) {
       start_rebuild();  // the rebuild reads the grid: every noted change is in it
       return;
@@ -466,10 +471,14 @@ class DistanceField {
     if (job_ == Job::kRegion) {
       // kReadsPerUnit grid bits of the region, row by row
       for (std::uint32_t k = 0; k < kReadsPerUnit; ++k) {
-        const std::uint32_t i = grid_->index(region_at_);
-        if (i != job_o_ && grid_->blocked(i)) {
-          job_ = Job::kScan;  // an obstacle nearby: pulls check corrections
-          return;
+        if (clean_valid_ && in_box(region_at_, clean_lo_, clean_hi_)) {
+          region_at_.x = clean_hi_.x;  // checked by an earlier seed: skip the run
+        } else {
+          const std::uint32_t i = grid_->index(region_at_);
+          if (i != job_o_ && grid_->blocked(i)) {
+            job_ = Job::kScan;  // an obstacle nearby: pulls check corrections
+            return;
+          }
         }
         if (++region_at_.x > region_hi_.x) {
           region_at_.x = region_lo_.x;
@@ -478,6 +487,9 @@ class DistanceField {
             if (++region_at_.z > region_hi_.z) {
               job_corrections_ = false;  // none: the cleared cells skip them
               job_ = Job::kScan;
+              clean_lo_ = region_lo_;  // free of obstacles until a cell is blocked
+              clean_hi_ = region_hi_;
+              clean_valid_ = true;
               return;
             }
           }
@@ -527,6 +539,7 @@ class DistanceField {
   // ---- rebuild: reset every cell, then stamp every obstacle's ball -----------
   void start_rebuild() noexcept {
     clear_work();
+    clean_valid_ = false;
     seed_head_ = 0;
     seed_count_ = 0;
     rebuild_phase_ = 1;
@@ -618,6 +631,10 @@ class DistanceField {
   Cell region_lo_{};
   Cell region_hi_{};
   Cell region_at_{};
+  // the last region found free of obstacles (valid until a cell is blocked)
+  bool clean_valid_ = false;
+  Cell clean_lo_{};
+  Cell clean_hi_{};
   // the pull in progress (its correction offsets)
   bool pull_active_ = false;
   std::uint32_t pull_q_ = 0;
