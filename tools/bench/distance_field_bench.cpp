@@ -14,6 +14,12 @@
 // (DynamicEDT3D(maxdist_squared)); it is given floor(r_max^2), our limit, and
 // update(false) (no float distances: we keep none either).
 //   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N]
+//       [--only box3|box3-20|box15|cell15]
+// Instruction counts (steady on a shared machine), e.g.:
+//   valgrind --tool=callgrind BUILD/tools/bench/auvplan-distance-field-bench
+//       --only box3 --repeats 10
+// then compare the inclusive counts of DistanceField<3>::repair and of
+// DynamicEDT3D::update (callgrind_annotate --inclusive=yes).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -224,9 +230,12 @@ int run_cell(int repeats) {
 
 int main(int argc, char** argv) {
   int repeats = 50;
+  const char* only = "";
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::max(1, std::atoi(argv[i + 1]));
+    if (std::strcmp(argv[i], "--only") == 0) only = argv[i + 1];
   }
+  auto want = [&](const char* name) { return only[0] == '\0' || std::strcmp(only, name) == 0; };
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
   std::printf("DynamicEDT3D: linked (maxdist_squared = floor(r_max^2), update(false))\n");
 #else
@@ -238,10 +247,10 @@ int main(int argc, char** argv) {
 #endif
   int bad = 0;
   const Dims cube{128, 128, 128};
-  bad += run_box(cube, 3.0, 0.0, repeats);
-  bad += run_box(cube, 3.0, 0.2, repeats);
-  bad += run_box(cube, 15.0, 0.0, repeats);
-  bad += run_cell(repeats);
+  if (want("box3")) bad += run_box(cube, 3.0, 0.0, repeats);
+  if (want("box3-20")) bad += run_box(cube, 3.0, 0.2, repeats);
+  if (want("box15")) bad += run_box(cube, 15.0, 0.0, repeats);
+  if (want("cell15")) bad += run_cell(repeats);
   if (bad != 0) std::printf("FIELDS DIFFER from DynamicEDT3D in %d workloads\n", bad);
   return bad != 0 ? 1 : 0;
 }

@@ -225,6 +225,8 @@ class DistanceField {
   }
 
   void build_tables() noexcept {
+    for (int d = 0; d < kMoves; ++d)
+      cube_move_[d] = MT::kTable.dx[d] + side_ * (MT::kTable.dy[d] + side_ * MT::kTable.dz[d]);
     // counting sort of the ball by d2, then z, y, x
     for (std::int32_t k = 0; k <= kMaxD2 + 1; ++k) start_[k] = 0;
     const std::int32_t r = radius_;
@@ -335,6 +337,7 @@ class DistanceField {
     const Offset& o = decode(c);
     const std::uint32_t ref = add(s, storage_offset(o.dx, o.dy, o.dz));
     if (!grid_->blocked(ref)) return;  // stale: the freed cell's scan clears s
+    const auto base = static_cast<std::int32_t>(cube_index(o.dx, o.dy, o.dz));
     for (int d = 0; d < kMoves; ++d) {
       const std::int32_t x = o.dx - MT::kTable.dx[d];
       const std::int32_t y = o.dy - MT::kTable.dy[d];
@@ -344,7 +347,8 @@ class DistanceField {
       const std::uint32_t n = grid_->neighbour(s, d);
       if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
       if (!better(n, code_[n], dd, ref)) continue;
-      set_code(n, encode(x, y, z, dd), changed);
+      const std::uint8_t rank = rank_[base - cube_move_[d]];
+      set_code(n, static_cast<std::uint16_t>(static_cast<std::uint32_t>(dd) << 8U | rank), changed);
       push(n);
       if (rebuild_phase_ != 0) return;
     }
@@ -604,6 +608,7 @@ class DistanceField {
   Offset* ball_ = nullptr;
   std::uint8_t* rank_ = nullptr;
   std::uint32_t start_[kMaxD2 + 2] = {};
+  std::int32_t cube_move_[kMoves] = {};  ///< rank-cube stride of each move
   std::uint32_t ball_n_ = 0;
   std::uint32_t corrections_n_ = 0;
   std::int32_t radius_ = 0;
