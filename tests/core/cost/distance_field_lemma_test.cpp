@@ -47,7 +47,9 @@ bool g_print = false;
 
 struct Off {
   int x, y, z, d2;
-  bool operator<(const Off& o) const { return std::tie(d2, z, y, x) < std::tie(o.d2, o.z, o.y, o.x); }
+  bool operator<(const Off& o) const {
+    return std::tie(d2, z, y, x) < std::tie(o.d2, o.z, o.y, o.x);
+  }
   bool operator==(const Off& o) const { return x == o.x && y == o.y && z == o.z; }
 };
 
@@ -79,8 +81,7 @@ std::vector<Off> unproven(int dim, int max_d2) {
               if (n == d && index_before(x, y, z, vx, vy, vz)) continue;
               comp.push_back(Off{x, y, z, n});
             }
-        std::sort(comp.begin(), comp.end(),
-                  [](const Off& a, const Off& b) { return a.d2 < b.d2; });
+        std::sort(comp.begin(), comp.end(), [](const Off& a, const Off& b) { return a.d2 < b.d2; });
         const int sx = vx >= 0 ? 1 : -1;
         const int sy = vy >= 0 ? 1 : -1;
         const int sz = vz >= 0 ? 1 : -1;
@@ -88,7 +89,12 @@ std::vector<Off> unproven(int dim, int max_d2) {
         const int h = std::abs(vy) + 1;
         const int dz = std::abs(vz) + 1;
         std::vector<char> reach(static_cast<std::size_t>(w * h * dz), 0);
-        auto at = [&](int a, int b, int c) { return static_cast<std::size_t>((c * h + b) * w + a); };
+        auto at = [&](int a, int b, int c) {
+          return (static_cast<std::size_t>(c) * static_cast<std::size_t>(h) +
+                  static_cast<std::size_t>(b)) *
+                     static_cast<std::size_t>(w) +
+                 static_cast<std::size_t>(a);
+        };
         reach[at(w - 1, h - 1, dz - 1)] = 1;
         bool q_ok = false;
         for (int c = dz - 1; c >= 0; --c)
@@ -116,7 +122,8 @@ std::vector<Off> unproven(int dim, int max_d2) {
               bool safe = true;
               for (const Off& p : comp) {
                 if (std::sqrt(static_cast<double>(p.d2)) > reach_r) break;
-                const int dp = (x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + (z - p.z) * (z - p.z);
+                const int dp =
+                    (x - p.x) * (x - p.x) + (y - p.y) * (y - p.y) + (z - p.z) * (z - p.z);
                 if (dp < dv || (dp == dv && index_before(p.x, p.y, p.z, vx, vy, vz))) {
                   safe = false;
                   break;
@@ -153,8 +160,9 @@ void check_table(int max_d2) {
   int missing = 0;
   for (const Off& o : want) {
     if (std::find(have.begin(), have.end(), o) == have.end()) {
-      if (missing == 0) ADD_FAILURE() << "offset (" << o.x << "," << o.y << "," << o.z << ") d2 "
-                                      << o.d2 << " is unproven but not in the table";
+      if (missing == 0)
+        ADD_FAILURE() << "offset (" << o.x << "," << o.y << "," << o.z << ") d2 " << o.d2
+                      << " is unproven but not in the table";
       ++missing;
     }
   }
@@ -183,7 +191,10 @@ int propagated(const auvplan::Grid<kDim>& g, const auvplan::Cell& q, int r2) {
   const auvplan::Dims& d = g.dims();
   const auto cells = static_cast<std::size_t>(d.width) * d.height * d.depth;
   auto id = [&](const auvplan::Cell& c) {
-    return static_cast<std::size_t>((c.z * d.height + c.y) * d.width + c.x);
+    const auto z = static_cast<std::size_t>(c.z);
+    const auto y = static_cast<std::size_t>(c.y);
+    const auto x = static_cast<std::size_t>(c.x);
+    return (z * static_cast<std::size_t>(d.height) + y) * static_cast<std::size_t>(d.width) + x;
   };
   std::vector<int> best(cells, 1 << 30);
   std::vector<long> ref(cells, -1);
@@ -212,8 +223,8 @@ int propagated(const auvplan::Grid<kDim>& g, const auvplan::Cell& q, int r2) {
           const auvplan::Cell n{c.x + dx, c.y + dy, c.z + dz};
           if (!g.in_bounds(n) || g.blocked(g.index(n))) continue;
           const auvplan::Cell& w = where[i];
-          const int nd = (n.x - w.x) * (n.x - w.x) + (n.y - w.y) * (n.y - w.y) +
-                         (n.z - w.z) * (n.z - w.z);
+          const int nd =
+              (n.x - w.x) * (n.x - w.x) + (n.y - w.y) * (n.y - w.y) + (n.z - w.z) * (n.z - w.z);
           if (nd > r2) continue;
           const std::size_t ni = id(n);
           if (nd < best[ni] || (nd == best[ni] && o < ref[ni])) {

@@ -107,8 +107,7 @@ class Standalone {
     int problems = 0;
     long slices = 0;
     while (field_.repair_pending()) {
-      const std::uint32_t used =
-          field_.repair(slice, [&](std::uint32_t q) { reported[q] = 1; });
+      const std::uint32_t used = field_.repair(slice, [&](std::uint32_t q) { reported[q] = 1; });
       if (used > slice || used == 0) {
         ++problems;
         why += " slice used " + std::to_string(used) + " of " + std::to_string(slice) + ";";
@@ -347,13 +346,13 @@ TEST(CostDistanceField, ArenaSizing) {
     const std::size_t need2 =
         auvplan::Grid<2>::bytes_required(d2) + auvplan::DistanceField<2>::bytes_required(d2, r);
     EXPECT_TRUE(Standalone<2>(d2, r, need2).ok());
-    const std::size_t queue2 = 4U * auvplan::DistanceField<2>::queue_capacity(r);
+    const std::size_t queue2 = std::size_t{4} * auvplan::DistanceField<2>::queue_capacity(r);
     EXPECT_FALSE(Standalone<2>(d2, r, need2 - queue2).ok());
     const Dims d3{9, 8, 7};
     const std::size_t need3 =
         auvplan::Grid<3>::bytes_required(d3) + auvplan::DistanceField<3>::bytes_required(d3, r);
     EXPECT_TRUE(Standalone<3>(d3, r, need3).ok());
-    const std::size_t queue3 = 4U * auvplan::DistanceField<3>::queue_capacity(r);
+    const std::size_t queue3 = std::size_t{4} * auvplan::DistanceField<3>::queue_capacity(r);
     EXPECT_FALSE(Standalone<3>(d3, r, need3 - queue3).ok());
   }
 }

@@ -158,8 +158,10 @@ class DistanceField {
         pull_corrections(changed);
         ++used;
       } else if (job_ == Job::kNone && seed_count_ != 0 &&
-                 (seeds_[seed_head_] & kFreedTag) == 0U && work_count_ < queue_cap_ / 4U) {
-        // blocked seeds start at once: their waves then run together
+                 (work_count_ == 0 ||
+                  ((seeds_[seed_head_] & kFreedTag) == 0U && work_count_ < queue_cap_ / 4U))) {
+        // the next seed; blocked seeds start at once (their waves then run
+        // together), freed ones once the queue is drained
         next_seed(changed);
         ++used;
       } else if (work_count_ != 0) {
@@ -174,9 +176,6 @@ class DistanceField {
         ++used;
       } else if (job_ != Job::kNone) {
         job_unit(changed);
-        ++used;
-      } else if (seed_count_ != 0) {
-        next_seed(changed);
         ++used;
       } else {
         break;
@@ -255,7 +254,8 @@ class DistanceField {
 
   std::uint32_t cube_index(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
     const std::int32_t r = radius_;
-    return static_cast<std::uint32_t>((x + r) + side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
+    return static_cast<std::uint32_t>((x + r) +
+                                      side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
   }
   /// Code of the offset (x, y, z) from a cell to its obstacle; d <= r2_max_.
   std::uint16_t encode(std::int32_t x, std::int32_t y, std::int32_t z,
@@ -277,7 +277,8 @@ class DistanceField {
     return add(q, storage_offset(o.dx, o.dy, o.dz));
   }
   /// Whether (d, ref) beats cell q's current code (ties: smaller index).
-  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d, std::uint32_t ref) const noexcept {
+  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d,
+              std::uint32_t ref) const noexcept {
     if (cur == kFarCode) return true;
     const auto cd = static_cast<std::int32_t>(cur >> 8U);
     if (d != cd) return d < cd;
@@ -456,8 +457,8 @@ class DistanceField {
       job_corrections_ = corrections_n_ != 0;
       const Dims& dm = grid_->dims();
       const std::int32_t h = 2 * radius_;
-      region_lo_ = Cell{max_(job_cell_.x - h, 0), max_(job_cell_.y - h, 0),
-                        max_(job_cell_.z - h, 0)};
+      region_lo_ =
+          Cell{max_(job_cell_.x - h, 0), max_(job_cell_.y - h, 0), max_(job_cell_.z - h, 0)};
       region_hi_ = Cell{min_(job_cell_.x + h, dm.width - 1), min_(job_cell_.y + h, dm.height - 1),
                         min_(job_cell_.z + h, dm.depth - 1)};
       region_at_ = region_lo_;
@@ -632,7 +633,7 @@ class DistanceField {
   Cell job_cell_{};
   bool job_corrections_ = true;
   bool job_interior_ = false;  ///< the seed's r-box lies inside the grid
-  bool small_index_ = false;  ///< storage indices < 2^30 (kNoCorrectionTag usable)
+  bool small_index_ = false;   ///< storage indices < 2^30 (kNoCorrectionTag usable)
   Cell region_lo_{};
   Cell region_hi_{};
   Cell region_at_{};
