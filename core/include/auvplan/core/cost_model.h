@@ -170,7 +170,8 @@ class CostModel {
   static constexpr std::uint32_t kFieldReadsPerUnit = DistanceField<kDim>::kReadsPerUnit;
 
   /// note_cell_changed + repair_field to completion (the unsliced form);
-  /// f(q) for every cell whose threat changed.
+  /// f(q) for every cell whose threat changed. Costs the repair's units
+  /// (DistanceField::repair): O(cells changed + r^dim) for one cell.
   template <class F>
   void on_cell_changed(std::uint32_t i, bool blocked, F&& changed) noexcept {
     note_cell_changed(i, blocked);
