@@ -52,3 +52,14 @@ target_compile_definitions(cost_alloc_test PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 auvplan_warnings(cost_alloc_test)
 add_test(NAME cost.cost_alloc_test COMMAND cost_alloc_test)
 set_tests_properties(cost.cost_alloc_test PROPERTIES LABELS "cost;heavy")
+
+# The exactness lemma behind the distance field's correction table, and the
+# adversarial maps behind it (its own main: --full, --print-table).
+add_executable(cost_distance_field_lemma_test distance_field_lemma_test.cpp cost_test_panic.cpp)
+target_link_libraries(cost_distance_field_lemma_test PRIVATE auvplan::core GTest::gtest)
+auvplan_warnings(cost_distance_field_lemma_test)
+add_test(NAME cost.cost_distance_field_lemma_test COMMAND cost_distance_field_lemma_test)
+set_tests_properties(cost.cost_distance_field_lemma_test PROPERTIES LABELS "cost")
+add_test(NAME cost.cost_distance_field_lemma_full
+  COMMAND cost_distance_field_lemma_test --full --gtest_filter=*Table3D*)
+set_tests_properties(cost.cost_distance_field_lemma_full PROPERTIES LABELS "cost;heavy")
