@@ -180,12 +180,24 @@ class DStarLite {
   // cells; point() costs two divisions, so the loop derives it instead).
   Key key_at(const Cell& pt, double g, double rhs) const noexcept {
     const double m = g < rhs ? g : rhs;
-    return Key{m + graph_->heuristic(start_point_, pt) + km_, m};
+    return Key{m + graph_->heuristic(start_point_, pt) * kHeuristicShrink + km_, m};
   }
+
+  // The heuristic in the keys, and in k_m, is scaled by 1 - 2^-26. With the
+  // exact one, k1(s) == k1(t) in exact arithmetic whenever the edge s -> t
+  // points straight away from the start (h(t) = h(s) + c(s,t)), and only k2
+  // orders t (the vertex s's value came from) first; but the two k1 sums
+  // round independently, so t came out one ulp above s about as often as
+  // not, s was settled on t's stale g during a raise, and was raised and
+  // lowered again (a 6.5x replan on a maze, docs/performance.md). Scaled,
+  // k1(s) - k1(t) >= 2^-26 c(s,t) in exact arithmetic: over 64 ulps of k1
+  // while k1 < 2^20 c(s,t), so rounding no longer inverts the order. The
+  // scaled heuristic is still consistent: path costs stay optimal.
+  static constexpr double kHeuristicShrink = 1.0 - 0x1p-26;
 
   void sync_start() noexcept {
     if (start_ != last_) {
-      km_ += graph_->heuristic(last_, start_);
+      km_ += graph_->heuristic(last_, start_) * kHeuristicShrink;
       last_ = start_;
       start_point_ = graph_->point(start_);
     }
