@@ -1,0 +1,421 @@
+// The D* Lite bound on a replan: every vertex is expanded at most twice
+// (once raised, once lowered), so a replan does at most 2 x (vertices it
+// touches) expansions. Checked on the case where it used to fail by far (the
+// Moving AI maze with the change of docs/performance.md: 1.70 million
+// expansions, up to 102 per vertex, because k1 ties decided by rounding
+// reordered a raise behind the vertices that depended on it), and on seeded
+// corridor mazes and random maps that need no data. Per-vertex counts come
+// from a Graph wrapper that counts for_each_predecessor(u) calls: the search
+// makes exactly one per expansion of u (key refreshes make none). The
+// replanned cost must equal a plain Dijkstra's on the changed map.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "reference_dijkstra.h"
+#include "test_rng.h"
+
+#include <auvplan/core/arena.h>
+#include <auvplan/core/cell_graph.h>
+#include <auvplan/core/cost.h>
+#include <auvplan/core/dstar_lite.h>
+#include <auvplan/core/grid.h>
+#include <auvplan/core/grid_planner.h>
+
+#ifndef AUVPLAN_MOVINGAI_DEFAULT_DIR
+#define AUVPLAN_MOVINGAI_DEFAULT_DIR ""
+#endif
+
+namespace {
+
+using auvplan::Arena;
+using auvplan::Cell;
+using auvplan::Dims;
+using auvplan::Status;
+using Plain = auvplan::CellGraph<2, auvplan::LengthCost<2>>;
+
+// The plain graph, counting the expansions of each state.
+class CountingGraph {
+ public:
+  static constexpr int kDims = 2;
+  CountingGraph(const Plain& inner, std::vector<std::uint32_t>& expanded)
+      : inner_(&inner), expanded_(&expanded) {}
+
+  std::uint32_t num_states() const { return inner_->num_states(); }
+  bool is_goal(std::uint32_t s) const { return inner_->is_goal(s); }
+  template <class F>
+  void for_each_goal(F&& f) const {
+    inner_->for_each_goal(f);
+  }
+  Cell point(std::uint32_t s) const { return inner_->point(s); }
+  double heuristic(std::uint32_t a, std::uint32_t b) const { return inner_->heuristic(a, b); }
+  double heuristic(const Cell& a, const Cell& b) const { return inner_->heuristic(a, b); }
+  template <class F>
+  void for_each_successor(std::uint32_t s, F&& f) const {
+    inner_->for_each_successor(s, f);
+  }
+  template <class F>
+  void for_each_predecessor(std::uint32_t t, F&& f) const {
+    ++(*expanded_)[t];
+    inner_->for_each_predecessor(t, f);
+  }
+
+ private:
+  const Plain* inner_;
+  std::vector<std::uint32_t>* expanded_;
+};
+
+struct Problem {
+  std::string name;
+  Dims dims{};
+  bool corner_cutting = false;
+  std::vector<std::uint8_t> blocked;  // row-major, 1 = blocked
+  Cell start, goal;
+  // The change. has_change false: derived from the first path (the vehicle
+  // 10 moves on, a 6x6 box around the path's middle cell).
+  bool has_change = false;
+  Cell new_start, box_lo, box_hi;
+};
+
+struct Outcome {
+  std::string error;  // empty: the replan ran
+  double first_cost = 0.0;
+  double replan_cost = 0.0;
+  std::uint64_t replan_expansions = 0;  // as the search counts them
+  std::uint64_t real_expansions = 0;    // counted by the graph (no key refreshes)
+  std::uint64_t touched = 0;            // distinct vertices expanded in the replan
+  std::uint32_t queued_before = 0;      // queue size when the change came
+  std::uint32_t most = 0;               // most expansions of one vertex
+  Cell most_at;
+  Cell new_start, box_lo, box_hi;  // the change applied
+};
+
+// Row-major index of (x, y) in a map `width` cells wide.
+std::size_t at(int x, int y, int width) {
+  return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+         static_cast<std::size_t>(x);
+}
+
+Outcome failed(const char* why) {
+  Outcome o;
+  o.error = why;
+  return o;
+}
+
+bool blocked_at(const Problem& p, const Cell& c) {
+  return p.blocked[at(c.x, c.y, p.dims.width)] != 0U;
+}
+
+// D* Lite over the counting graph, driven as GridPlanner drives it: a change
+// re-derives rhs of every vertex within one cell of a changed cell.
+Outcome run_counted(const Problem& p) {
+  Outcome out;
+  using Search = auvplan::DStarLite<CountingGraph>;
+  const std::uint32_t cells = static_cast<std::uint32_t>(auvplan::Grid<2>::storage_cells(p.dims));
+  const std::uint32_t queue = cells;  // never the limit here
+  std::vector<std::uint8_t> memory(auvplan::Grid<2>::bytes_required(p.dims) +
+                                   Search::bytes_required(cells, queue));
+  Arena arena(memory.data(), memory.size());
+  auvplan::Grid<2> grid;
+  const auvplan::LengthCost<2> cost;
+  if (grid.init(arena, p.dims, p.corner_cutting) != Status::kOk) return failed("grid init failed");
+  for (std::int32_t y = 0; y < p.dims.height; ++y) {
+    for (std::int32_t x = 0; x < p.dims.width; ++x) {
+      if (blocked_at(p, Cell{x, y, 0})) (void)grid.set_blocked(Cell{x, y, 0}, true);
+    }
+  }
+  Plain plain(grid, cost);
+  std::vector<std::uint32_t> expanded(grid.storage_cells(), 0U);
+  const CountingGraph graph(plain, expanded);
+  plain.set_goal(grid.index(p.goal));
+  auto search = std::make_unique<Search>();
+  if (search->init(arena, graph, queue) != Status::kOk) return failed("search init failed");
+  search->restart(grid.index(p.start));
+  if (search->step(0xFFFFFFFFU) != Status::kOk) return failed("no first plan");
+  out.first_cost = search->start_cost();
+
+  out.new_start = p.new_start;
+  out.box_lo = p.box_lo;
+  out.box_hi = p.box_hi;
+  if (!p.has_change) {
+    // the first path, along argmin c + g
+    std::vector<Cell> path{p.start};
+    std::uint32_t s = grid.index(p.start);
+    while (s != grid.index(p.goal) && path.size() <= cells) {
+      double step = 0.0;
+      s = search->best_successor(s, step);
+      if (s == Search::kNone) return failed("broken first path");
+      path.push_back(grid.cell(s));
+    }
+    if (path.size() < 40U) return failed("path too short");
+    out.new_start = path[10];
+    const Cell mid = path[path.size() / 2U];
+    out.box_lo = Cell{mid.x - 2, mid.y - 2, 0};
+    out.box_hi = Cell{mid.x + 3, mid.y + 3, 0};
+  }
+  auto inside = [&](const Cell& c) {
+    return c.x >= out.box_lo.x && c.x <= out.box_hi.x && c.y >= out.box_lo.y && c.y <= out.box_hi.y;
+  };
+  if (inside(out.new_start) || inside(p.goal)) return failed("box covers the start or the goal");
+
+  search->set_start(grid.index(out.new_start));
+  for (std::int32_t y = out.box_lo.y; y <= out.box_hi.y; ++y) {
+    for (std::int32_t x = out.box_lo.x; x <= out.box_hi.x; ++x) {
+      if (grid.in_bounds(Cell{x, y, 0})) (void)grid.set_blocked(Cell{x, y, 0}, true);
+    }
+  }
+  for (std::int32_t y = out.box_lo.y - 1; y <= out.box_hi.y + 1; ++y) {
+    for (std::int32_t x = out.box_lo.x - 1; x <= out.box_hi.x + 1; ++x) {
+      if (grid.in_bounds(Cell{x, y, 0})) search->state_changed(grid.index(Cell{x, y, 0}));
+    }
+  }
+  for (std::uint32_t& e : expanded) e = 0U;
+  out.queued_before = search->stats().queue_size;
+  const std::uint64_t before = search->stats().expansions;
+  const Status st = search->step(0xFFFFFFFFU);
+  if (st != Status::kOk && st != Status::kNoPath) return failed("replan failed");
+  out.replan_cost = search->start_cost();
+  out.replan_expansions = search->stats().expansions - before;
+  for (std::uint32_t s = 0; s < expanded.size(); ++s) {
+    if (expanded[s] == 0U) continue;
+    ++out.touched;
+    out.real_expansions += expanded[s];
+    if (expanded[s] > out.most) {
+      out.most = expanded[s];
+      out.most_at = grid.cell(s);
+    }
+  }
+  return out;
+}
+
+// The same change through the public planner: its replan expansions.
+std::uint64_t run_planner(const Problem& p, const Outcome& change, double& cost) {
+  auvplan::PlannerConfig cfg;
+  cfg.dims = p.dims;
+  cfg.corner_cutting = p.corner_cutting;
+  std::vector<std::uint8_t> memory(auvplan::GridPlanner<2>::bytes_required(cfg));
+  Arena arena(memory.data(), memory.size());
+  auto planner = std::make_unique<auvplan::GridPlanner<2>>();
+  EXPECT_EQ(planner->init(arena, cfg), Status::kOk);
+  for (std::int32_t y = 0; y < p.dims.height; ++y) {
+    for (std::int32_t x = 0; x < p.dims.width; ++x) {
+      if (blocked_at(p, Cell{x, y, 0})) (void)planner->set_blocked(Cell{x, y, 0}, true);
+    }
+  }
+  EXPECT_EQ(planner->set_goal(p.goal), Status::kOk);
+  EXPECT_EQ(planner->set_start(p.start), Status::kOk);
+  EXPECT_EQ(planner->plan(), Status::kOk);
+  EXPECT_EQ(planner->set_start(change.new_start), Status::kOk);
+  EXPECT_EQ(planner->set_box(change.box_lo, change.box_hi, true), Status::kOk);
+  const std::uint64_t before = planner->stats().search.expansions;
+  (void)planner->plan();
+  cost = planner->start_cost();
+  return planner->stats().search.expansions - before;
+}
+
+double reference_cost(const Problem& p, const Outcome& change) {
+  auvplan_test::RefMap ref(2, p.dims.width, p.dims.height, 1, p.corner_cutting);
+  for (std::int32_t y = 0; y < p.dims.height; ++y) {
+    for (std::int32_t x = 0; x < p.dims.width; ++x) {
+      const bool in_box = x >= change.box_lo.x && x <= change.box_hi.x && y >= change.box_lo.y &&
+                          y <= change.box_hi.y;
+      if (in_box || blocked_at(p, Cell{x, y, 0})) ref.set_blocked({x, y, 0}, true);
+    }
+  }
+  const auvplan_test::RefResult r = auvplan_test::reference_dijkstra(
+      ref, {change.new_start.x, change.new_start.y, 0}, {p.goal.x, p.goal.y, 0});
+  return r.cost;
+}
+
+// The bound and the cost; returns the outcome for further checks.
+Outcome check(const Problem& p) {
+  Outcome o = run_counted(p);
+  EXPECT_EQ(o.error, "") << p.name;
+  if (!o.error.empty()) return o;
+  const double ref = reference_cost(p, o);
+  EXPECT_TRUE(auvplan_test::near_rel(o.replan_cost, ref, 1e-9))
+      << p.name << ": replan cost " << o.replan_cost << ", Dijkstra " << ref;
+  EXPECT_LE(o.most, 2U) << p.name << ": vertex (" << o.most_at.x << ", " << o.most_at.y
+                        << ") expanded " << o.most << " times in one replan";
+  EXPECT_LE(o.real_expansions, 2U * o.touched)
+      << p.name << ": " << o.real_expansions << " expansions for " << o.touched
+      << " vertices touched";
+  // the search's own count adds key refreshes: at most one per vertex that
+  // was queued before the vehicle moved
+  EXPECT_LE(o.replan_expansions, 2U * o.touched + o.queued_before) << p.name;
+  return o;
+}
+
+// A corridor maze: a randomised depth-first maze on a lattice of rooms
+// `corridor` cells wide, walls `wall` cells thick; the start is in the
+// first room, the goal in the last.
+Problem corridor_maze(std::uint64_t seed, int rooms, int corridor, int wall, bool cc) {
+  auvplan_test::Rng rng(seed);
+  const int pitch = corridor + wall;
+  const int n = rooms * pitch + wall;
+  Problem p;
+  p.dims = Dims{n, n, 1};
+  p.corner_cutting = cc;
+  p.blocked.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 1U);
+  auto carve = [&](int x0, int y0, int w, int h) {
+    for (int y = y0; y < y0 + h; ++y) {
+      for (int x = x0; x < x0 + w; ++x) {
+        p.blocked[at(x, y, n)] = 0U;
+      }
+    }
+  };
+  std::vector<std::uint8_t> seen(at(0, rooms, rooms), 0U);
+  std::vector<int> stack{0};
+  seen[0] = 1U;
+  carve(wall, wall, corridor, corridor);
+  while (!stack.empty()) {  // each room is pushed once: at most rooms^2 rounds with a push
+    const int r = stack.back();
+    const int rx = r % rooms;
+    const int ry = r / rooms;
+    int options[4];
+    int k = 0;
+    const int dx[4] = {1, -1, 0, 0};
+    const int dy[4] = {0, 0, 1, -1};
+    for (int d = 0; d < 4; ++d) {
+      const int nx = rx + dx[d];
+      const int ny = ry + dy[d];
+      if (nx < 0 || ny < 0 || nx >= rooms || ny >= rooms) continue;
+      if (seen[at(nx, ny, rooms)] == 0U) options[k++] = d;
+    }
+    if (k == 0) {
+      stack.pop_back();
+      continue;
+    }
+    const int d = options[rng.range(0, k - 1)];
+    const int nx = rx + dx[d];
+    const int ny = ry + dy[d];
+    seen[at(nx, ny, rooms)] = 1U;
+    stack.push_back(ny * rooms + nx);
+    const int x0 = wall + (dx[d] < 0 ? nx : rx) * pitch;
+    const int y0 = wall + (dy[d] < 0 ? ny : ry) * pitch;
+    carve(x0, y0, dx[d] != 0 ? pitch + corridor : corridor,
+          dy[d] != 0 ? pitch + corridor : corridor);
+  }
+  p.start = Cell{wall, wall, 0};
+  p.goal = Cell{n - wall - 1, n - wall - 1, 0};
+  p.name = "maze seed " + std::to_string(seed) + (cc ? " cc" : "");
+  return p;
+}
+
+Problem random_map(std::uint64_t seed, int n, double density, bool cc) {
+  auvplan_test::Rng rng(seed);
+  Problem p;
+  p.dims = Dims{n, n, 1};
+  p.corner_cutting = cc;
+  p.blocked.assign(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0U);
+  for (std::uint8_t& b : p.blocked) b = rng.chance(density) ? 1U : 0U;
+  for (int y = 0; y < 3; ++y) {
+    for (int x = 0; x < 3; ++x) {
+      p.blocked[at(x, y, n)] = 0U;
+      p.blocked[at(n - 1 - x, n - 1 - y, n)] = 0U;
+    }
+  }
+  p.start = Cell{0, 0, 0};
+  p.goal = Cell{n - 1, n - 1, 0};
+  p.name = "random seed " + std::to_string(seed) + (cc ? " cc" : "");
+  return p;
+}
+
+std::string data_file(const char* env_name, const char* fallback, const std::string& file) {
+  const char* env = std::getenv(env_name);
+  const std::string dir = env != nullptr && *env != '\0' ? env : fallback;
+  return dir.empty() ? std::string() : dir + "/" + file;
+}
+
+// Moving AI map: '.' and 'G' passable (as in movingai_test.cpp).
+bool load_movingai(const std::string& path, Problem& p, std::string& error) {
+  std::ifstream in(path);
+  if (!in) {
+    error = "cannot open " + path;
+    return false;
+  }
+  std::string word;
+  int w = 0;
+  int h = 0;
+  while (in >> word && word != "map") {
+    if (word == "width") in >> w;
+    if (word == "height") in >> h;
+  }
+  if (word != "map" || w <= 0 || h <= 0) {
+    error = path + ": bad header (want 'height H', 'width W', 'map')";
+    return false;
+  }
+  p.dims = Dims{w, h, 1};
+  p.blocked.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 1U);
+  std::string row;
+  for (int y = 0; y < h; ++y) {
+    if (!(in >> row) || static_cast<int>(row.size()) != w) {
+      error = path + ": row " + std::to_string(y) + " missing or not " + std::to_string(w) +
+              " cells wide";
+      return false;
+    }
+    for (int x = 0; x < w; ++x) {
+      const char c = row[static_cast<std::size_t>(x)];
+      p.blocked[at(x, y, w)] = c == '.' || c == 'G' ? 0U : 1U;
+    }
+  }
+  return true;
+}
+
+TEST(ReplanBound, MovingAiMaze) {
+  const std::string path =
+      data_file("AUVPLAN_MOVINGAI_DIR", AUVPLAN_MOVINGAI_DEFAULT_DIR, "maze512-32-9.map");
+  if (path.empty() || !std::ifstream(path).good()) {
+    GTEST_SKIP() << "Moving AI data not found: no '" << path
+                 << "' (set AUVPLAN_MOVINGAI_DIR); the maze replan bound is NOT checked";
+  }
+  Problem p;
+  std::string error;
+  ASSERT_TRUE(load_movingai(path, p, error)) << error;
+  // the last problem of maze512-32-9.map.scen and the change of the peer
+  // comparison: the vehicle 10 moves on, a 6x6 box across the path's middle
+  p.name = "maze512-32-9";
+  p.start = Cell{373, 48, 0};
+  p.goal = Cell{235, 236, 0};
+  p.has_change = true;
+  p.new_start = Cell{383, 48, 0};
+  p.box_lo = Cell{456, 329, 0};
+  p.box_hi = Cell{461, 334, 0};
+  const Outcome o = check(p);
+  ASSERT_EQ(o.error, "");
+  EXPECT_NEAR(o.first_cost, 3201.4470, 1e-4);  // the .scen optimum
+  EXPECT_NEAR(o.replan_cost, 3196.5180, 1e-4);
+  // the public planner does the same work
+  double cost = 0.0;
+  const std::uint64_t planner_expansions = run_planner(p, o, cost);
+  EXPECT_LE(planner_expansions, 2U * o.touched + o.queued_before);
+  EXPECT_TRUE(auvplan_test::near_rel(cost, o.replan_cost, 1e-9));
+  std::printf("maze512-32-9 replan: %llu expansions (planner %llu), %llu vertices touched\n",
+              static_cast<unsigned long long>(o.replan_expansions),
+              static_cast<unsigned long long>(planner_expansions),
+              static_cast<unsigned long long>(o.touched));
+}
+
+TEST(ReplanBound, CorridorMazes) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const int corridor = 3 + static_cast<int>(seed % 6U);  // 3..8 cells wide
+    check(corridor_maze(seed, 12, corridor, 1 + static_cast<int>(seed % 2U), seed % 3U == 0U));
+  }
+}
+
+TEST(ReplanBound, RandomMaps) {
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    check(random_map(100U + seed, 160, seed % 2U == 0U ? 0.2 : 0.05, seed % 3U == 0U));
+  }
+}
+
+}  // namespace
