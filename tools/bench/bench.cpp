@@ -4,6 +4,7 @@
 // docs/performance.md for what each figure means and how to reproduce it.
 #include "bench.h"
 #include "bench_rng.h"
+#include "limit_astar.h"
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include <auvplan/core/arena.h>
@@ -87,6 +89,10 @@ struct Result {
   double bytes_per_cell = 0;
   std::size_t arena_bytes = 0;
   std::vector<double> first_s, first_exp;
+  // the limit baseline (plain cost only): the same start, goal and map
+  bool has_limit = false;
+  std::vector<double> limit_s, limit_exp;
+  double limit_cost = 0;
   double path_cost = 0;
   std::uint32_t path_cells = 0;
   std::uint32_t queue_high_water = 0, queue_capacity = 0;
@@ -98,8 +104,7 @@ struct Result {
 };
 
 // Moving AI map: '.', 'G', 'S' passable, everything else blocked.
-bool read_movingai(const std::string& path, Dims& dims, std::vector<std::uint8_t>& blocked,
-                   Cell& start, Cell& goal) {
+bool read_movingai_map(const std::string& path, Dims& dims, std::vector<std::uint8_t>& blocked) {
   std::ifstream in(path);
   if (!in) return false;
   std::string word;
@@ -119,6 +124,13 @@ bool read_movingai(const std::string& path, Dims& dims, std::vector<std::uint8_t
     }
   }
   dims = Dims{w, h, 1};
+  return true;
+}
+
+// The map and the last (longest) problem of its .scen file.
+bool read_movingai(const std::string& path, Dims& dims, std::vector<std::uint8_t>& blocked,
+                   Cell& start, Cell& goal) {
+  if (!read_movingai_map(path, dims, blocked)) return false;
   // the last (longest) problem of the scenario file
   std::ifstream scen(path + ".scen");
   std::string line, last;
@@ -166,11 +178,13 @@ class Runner {
     if (!setup(r)) return r;
     P& p = *planner_;
     for (int rep = 0; rep < spec_.repeats; ++rep) {
+      if (r.has_limit) limit_plan(r);
       for (int k = 0; k < (spec_.scenarios ? 3 : 1); ++k) {
         if (!fresh_plan(r)) return r;
         if (!scenario(r, k, rep)) return r;
       }
     }
+    if (r.has_limit) check_limit(r);
     if (spec_.slices) {
       for (std::uint32_t n : {100U, 1000U, 10000U}) r.slices.push_back(slice_times(n));
     }
@@ -232,7 +246,41 @@ class Runner {
       r.error = "bad start or goal";
       return false;
     }
+    if constexpr (std::is_same_v<Cost, LengthCost<kDim>> && !kLattice) {
+      std::vector<std::uint8_t> blocked(static_cast<std::size_t>(r.cells), 0U);
+      std::size_t i = 0;
+      for (std::int32_t z = 0; z < d.depth; ++z) {
+        for (std::int32_t y = 0; y < d.height; ++y) {
+          for (std::int32_t x = 0; x < d.width; ++x) {
+            blocked[i++] = p.grid().at(Cell{x, y, z}) == Occupancy::kFree ? 0U : 1U;
+          }
+        }
+      }
+      limit_.init(kDim, d, cfg_.corner_cutting, blocked);
+      r.has_limit = true;
+    }
     return true;
+  }
+
+  // The limit baseline's from-scratch search on the unchanged map.
+  void limit_plan(Result& r) {
+    const double t0 = now();
+    r.limit_cost = limit_.plan(start_, goal_);
+    const double t1 = now();
+    r.limit_s.push_back(t1 - t0);
+    r.limit_exp.push_back(static_cast<double>(limit_.expansions()));
+  }
+
+  // Its cost must be the planner's first-plan cost (relative 1e-9).
+  void check_limit(Result& r) {
+    const double diff =
+        std::fabs(r.limit_cost - r.path_cost) / std::max(1.0, std::fabs(r.path_cost));
+    if (r.limit_cost != r.path_cost && !(diff <= 1e-9)) {
+      ++r.mismatches;
+      r.error = "limit A* cost differs from the first plan's";
+      std::fprintf(stderr, "%s: first plan %.12g, limit A* %.12g\n", spec_.name.c_str(),
+                   r.path_cost, r.limit_cost);
+    }
   }
 
   bool fresh_plan(Result& r) {
@@ -388,6 +436,7 @@ class Runner {
   PlannerConfig cfg_;
   std::vector<std::uint8_t> memory_;
   std::unique_ptr<P> planner_;
+  LimitAStar limit_;
   Cell start_, goal_;
   std::vector<std::pair<Cell, bool>> changed_;  // cell, blocked by the scenario
 };
@@ -426,6 +475,8 @@ struct Options {
   std::string json;
   std::string filter;
   std::string movingai_dir = AUVPLAN_MOVINGAI_DEFAULT_DIR;
+  bool peers = false;
+  std::string peers_dir = AUVPLAN_MOVINGAI_DEFAULT_DIR "/../peers";
   int repeats = 0;  ///< 0: per workload default
 };
 
@@ -527,6 +578,13 @@ std::vector<Spec> scaling_set(const Options& o) {
     s.slices = false;
     v.push_back(s);
   }
+  if (!o.filter.empty()) {  // --scaling-only --filter SUBSTR: a part of the curve
+    std::vector<Spec> f;
+    for (const Spec& s : v) {
+      if (s.name.find(o.filter) != std::string::npos) f.push_back(s);
+    }
+    v = f;
+  }
   return v;
 }
 
@@ -543,9 +601,12 @@ std::string cpu_model() {
 }
 
 void print_header() {
-  std::printf("%-32s %9s %6s %9s %8s %7s %6s | %9s %7s %9s %6s | %9s %7s %9s | %9s %6s %9s | %7s\n",
-              "workload", "first_ms", "ns/exp", "exp", "ns/nbr", "B/cell", "q_hw", "a_ms", "a_exp",
-              "scr_ms", "x", "b_ms", "b_exp", "scr_ms", "c_ms", "c_exp", "scr_ms", "maxrel");
+  std::printf(
+      "%-32s %9s %9s %6s %6s %9s %8s %7s %6s | %9s %7s %9s %6s | %9s %7s %9s | %9s %6s %9s | "
+      "%7s\n",
+      "workload", "first_ms", "limit_ms", "x_lim", "ns/exp", "exp", "ns/nbr", "B/cell", "q_hw",
+      "a_ms", "a_exp", "scr_ms", "x", "b_ms", "b_exp", "scr_ms", "c_ms", "c_exp", "scr_ms",
+      "maxrel");
 }
 
 void print_row(const Result& r) {
@@ -555,8 +616,14 @@ void print_row(const Result& r) {
   }
   const double first = median(r.first_s);
   const double exp = median(r.first_exp);
-  std::printf("%-32s %9.2f %6.0f %9.0f %8.2f %7.2f %6u", r.spec.name.c_str(), first * 1e3,
-              exp > 0 ? first / exp * 1e9 : 0.0, exp,
+  std::printf("%-32s %9.2f", r.spec.name.c_str(), first * 1e3);
+  if (r.has_limit) {
+    const double lim = median(r.limit_s);
+    std::printf(" %9.2f %6.2f", lim * 1e3, lim > 0 ? first / lim : 0.0);
+  } else {
+    std::printf(" %9s %6s", "-", "-");
+  }
+  std::printf(" %6.0f %9.0f %8.2f %7.2f %6u", exp > 0 ? first / exp * 1e9 : 0.0, exp,
               exp > 0 ? first / exp / r.neighbours * 1e9 : 0.0, r.bytes_per_cell,
               r.queue_high_water);
   for (int k = 0; k < 3; ++k) {
@@ -582,6 +649,20 @@ void json_vec_stats(std::ostream& o, const char* name, const std::vector<double>
   o << "\"" << name << "\": " << median(v) * scale;
 }
 
+// limit_ms / limit_expansions / limit_ratio (first_ms / limit_ms), null
+// for the full-cost modes (the baseline knows the plain cost only).
+void json_limit(std::ostream& o, const Result& r) {
+  if (!r.has_limit) {
+    o << "\"limit_ms\": null, \"limit_expansions\": null, \"limit_ratio\": null";
+    return;
+  }
+  const double lim = median(r.limit_s);
+  json_vec_stats(o, "limit_ms", r.limit_s, 1e3);
+  o << ", ";
+  json_vec_stats(o, "limit_expansions", r.limit_exp, 1.0);
+  o << ", \"limit_ratio\": " << (lim > 0 ? median(r.first_s) / lim : 0.0);
+}
+
 void write_json(const std::string& path, const std::vector<Result>& work,
                 const std::vector<Result>& scaling, const Options& opt, double total_s) {
   std::ofstream o(path);
@@ -604,6 +685,8 @@ void write_json(const std::string& path, const std::vector<Result>& work,
       json_vec_stats(o, "first_ms", r.first_s, 1e3);
       o << ", ";
       json_vec_stats(o, "first_expansions", r.first_exp, 1.0);
+      o << ", ";
+      json_limit(o, r);
       const double fe = median(r.first_exp);
       const double ft = median(r.first_s);
       o << ", \"ns_per_expansion\": " << (fe > 0 ? ft / fe * 1e9 : 0.0)
@@ -681,6 +764,266 @@ void print_footprint() {
   }
 }
 
+// The peer comparison (docs/performance.md): the maps other planners were
+// measured on, each with one change (the vehicle ~10 moves on along the
+// optimal path, a 6x6 box blocked across the path near its middle). Start
+// (0, 0) and goal (n-1, n-1) on the random maps; the maze's start and goal
+// are the last problem of its .scen. The optima are those listed with the
+// maps (4 decimals, from an exact Dijkstra); NaN: not listed.
+struct PeerProblem {
+  const char* map;  ///< relative to the peers directory
+  bool corner_cutting;
+  Cell start, goal;  ///< goal.x < 0: (n-1, n-1)
+  Cell box_lo, box_hi, new_start;
+  double optimum, optimum_after;
+};
+
+std::vector<PeerProblem> peer_problems() {
+  const Cell corner{0, 0, 0};
+  const Cell far{-1, -1, 0};
+  const double nan = std::nan("");
+  return {
+      {"random512-20-s42.map",
+       true,
+       corner,
+       far,
+       {250, 257, 0},
+       {255, 262, 0},
+       {10, 7, 0},
+       746.0946,
+       734.3667},
+      {"random512-20-s42.map",
+       false,
+       corner,
+       far,
+       {242, 268, 0},
+       {247, 273, 0},
+       {9, 8, 0},
+       814.0458,
+       802.9037},
+      {"random1024-5-s42.map",
+       true,
+       corner,
+       far,
+       {508, 512, 0},
+       {513, 517, 0},
+       {9, 10, 0},
+       1454.9415,
+       1441.7993},
+      {"random1024-5-s42.map",
+       false,
+       corner,
+       far,
+       {495, 520, 0},
+       {500, 525, 0},
+       {8, 8, 0},
+       1490.0887,
+       1478.1892},
+      {"random2048-20-s7.map",
+       true,
+       corner,
+       far,
+       {1023, 1023, 0},
+       {1028, 1028, 0},
+       {9, 8, 0},
+       2975.1479,
+       2962.8342},
+      {"random2048-20-s7.map",
+       false,
+       corner,
+       far,
+       {1060, 990, 0},
+       {1065, 995, 0},
+       {9, 4, 0},
+       3246.9528,
+       3236.2960},
+      // the listed change is for the no-corner-cutting path; the cutting run
+      // reuses it (its optimum is checked against the limit A* only)
+      {"../movingai/maze512-32-9.map",
+       true,
+       {373, 48, 0},
+       {235, 236, 0},
+       {456, 329, 0},
+       {461, 334, 0},
+       {383, 48, 0},
+       nan,
+       nan},
+      {"../movingai/maze512-32-9.map",
+       false,
+       {373, 48, 0},
+       {235, 236, 0},
+       {456, 329, 0},
+       {461, 334, 0},
+       {383, 48, 0},
+       3201.4470,
+       3196.5180},
+  };
+}
+
+struct PeerResult {
+  std::string name;
+  bool ok = true;
+  std::string error;
+  std::vector<double> first_s, replan_s, fresh_s, limit_s, limit_after_s;
+  double first_exp = 0, replan_exp = 0, fresh_exp = 0, limit_exp = 0;
+  double cost = 0, cost_after = 0;
+};
+
+double best(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
+
+bool close_to(double a, double b, double rel) {
+  return a == b || std::fabs(a - b) <= rel * std::max(1.0, std::fabs(b));
+}
+
+PeerResult run_peer(const std::string& dir, const PeerProblem& pp, int repeats) {
+  PeerResult r;
+  const std::string path = dir + "/" + pp.map;
+  std::string base = pp.map;
+  base = base.substr(base.rfind('/') + 1);
+  r.name = base.substr(0, base.size() - 4) + (pp.corner_cutting ? "-cc" : "");
+  Dims dims;
+  std::vector<std::uint8_t> map;
+  if (!read_movingai_map(path, dims, map)) {
+    r.ok = false;
+    r.error = "cannot read " + path;
+    return r;
+  }
+  const Cell goal = pp.goal.x < 0 ? Cell{dims.width - 1, dims.height - 1, 0} : pp.goal;
+  std::vector<std::uint8_t> changed = map;
+  for (std::int32_t y = pp.box_lo.y; y <= pp.box_hi.y; ++y) {
+    for (std::int32_t x = pp.box_lo.x; x <= pp.box_hi.x; ++x) {
+      changed[static_cast<std::size_t>(y) * static_cast<std::size_t>(dims.width) +
+              static_cast<std::size_t>(x)] = 1U;
+    }
+  }
+  LimitAStar before, after;
+  before.init(2, dims, pp.corner_cutting, map);
+  after.init(2, dims, pp.corner_cutting, changed);
+  PlannerConfig cfg;
+  cfg.dims = dims;
+  cfg.corner_cutting = pp.corner_cutting;
+  using P = GridPlanner<2>;
+  std::vector<std::uint8_t> memory(P::bytes_required(cfg));
+  auto fail = [&](const std::string& why) {
+    r.ok = false;
+    if (r.error.empty()) r.error = why;
+  };
+  for (int rep = 0; rep < repeats; ++rep) {
+    Arena arena(memory.data(), memory.size());
+    auto planner = std::make_unique<P>();
+    P& p = *planner;
+    if (p.init(arena, cfg) != Status::kOk) {
+      fail("init failed");
+      return r;
+    }
+    for (std::int32_t y = 0; y < dims.height; ++y) {
+      for (std::int32_t x = 0; x < dims.width; ++x) {
+        if (map[static_cast<std::size_t>(y) * static_cast<std::size_t>(dims.width) +
+                static_cast<std::size_t>(x)] != 0U)
+          (void)p.set_blocked(Cell{x, y, 0}, true);
+      }
+    }
+    double t0 = now();
+    (void)p.set_goal(goal);
+    (void)p.set_start(pp.start);
+    Status st = p.plan();
+    double t1 = now();
+    r.first_s.push_back(t1 - t0);
+    r.first_exp = static_cast<double>(p.stats().search.expansions);
+    r.cost = p.start_cost();
+    if (st != Status::kOk) fail(std::string("first plan: ") + status_name(st));
+    std::uint64_t e0 = p.stats().search.expansions;
+    (void)p.set_start(pp.new_start);
+    (void)p.set_box(pp.box_lo, pp.box_hi, true);
+    t0 = now();
+    st = p.plan();
+    t1 = now();
+    r.replan_s.push_back(t1 - t0);
+    r.replan_exp = static_cast<double>(p.stats().search.expansions - e0);
+    r.cost_after = p.start_cost();
+    if (st != Status::kOk) fail(std::string("replan: ") + status_name(st));
+    e0 = p.stats().search.expansions;
+    t0 = now();
+    (void)p.set_goal(goal);  // restart on the changed map
+    st = p.plan();
+    t1 = now();
+    r.fresh_s.push_back(t1 - t0);
+    r.fresh_exp = static_cast<double>(p.stats().search.expansions - e0);
+    if (st != Status::kOk || !close_to(p.start_cost(), r.cost_after, 1e-9))
+      fail("fresh plan on the changed map differs from the replan");
+    t0 = now();
+    const double lim = before.plan(pp.start, goal);
+    t1 = now();
+    r.limit_s.push_back(t1 - t0);
+    r.limit_exp = static_cast<double>(before.expansions());
+    t0 = now();
+    const double lim_after = after.plan(pp.new_start, goal);
+    t1 = now();
+    r.limit_after_s.push_back(t1 - t0);
+    if (!close_to(lim, r.cost, 1e-9) || !close_to(lim_after, r.cost_after, 1e-9))
+      fail("limit A* cost differs");
+  }
+  if (!std::isnan(pp.optimum) &&
+      (std::fabs(r.cost - pp.optimum) > 1e-4 || std::fabs(r.cost_after - pp.optimum_after) > 1e-4))
+    fail("cost differs from the listed optimum");
+  return r;
+}
+
+int peers_command(const std::string& dir, const std::string& json, int repeats) {
+  std::printf("machine: %u cores, %s; peer maps in %s, %d repeats (median, best)\n",
+              std::thread::hardware_concurrency(), cpu_model().c_str(), dir.c_str(), repeats);
+  std::printf("%-22s %15s %9s %15s %9s %15s %9s %9s %9s %12s %12s\n", "map", "first_ms",
+              "first_exp", "replan_ms", "rep_exp", "fresh_ms", "fresh_exp", "limit_ms", "lim_aft",
+              "cost", "cost_after");
+  std::vector<PeerResult> rs;
+  int failed = 0;
+  for (const PeerProblem& pp : peer_problems()) {
+    rs.push_back(run_peer(dir, pp, repeats));
+    const PeerResult& r = rs.back();
+    if (!r.ok) {
+      ++failed;
+      std::printf("%-22s FAILED: %s\n", r.name.c_str(), r.error.c_str());
+      if (r.first_s.empty()) continue;
+    }
+    std::printf(
+        "%-22s %7.2f %7.2f %9.0f %7.2f %7.2f %9.0f %7.2f %7.2f %9.0f %9.2f %9.2f %12.4f "
+        "%12.4f\n",
+        r.name.c_str(), median(r.first_s) * 1e3, best(r.first_s) * 1e3, r.first_exp,
+        median(r.replan_s) * 1e3, best(r.replan_s) * 1e3, r.replan_exp, median(r.fresh_s) * 1e3,
+        best(r.fresh_s) * 1e3, r.fresh_exp, median(r.limit_s) * 1e3, median(r.limit_after_s) * 1e3,
+        r.cost, r.cost_after);
+    std::fflush(stdout);
+  }
+  if (!json.empty()) {
+    std::ofstream o(json);
+    o.precision(9);
+    o << "{\n  \"machine\": {\"nproc\": " << std::thread::hardware_concurrency() << ", \"cpu\": \""
+      << cpu_model() << "\", \"compiler\": \"" << __VERSION__ << "\"},\n  \"repeats\": " << repeats
+      << ",\n  \"units\": \"ms; _ms medians, _best_ms minima over the repeats\",\n  \"peers\": [\n";
+    for (std::size_t i = 0; i < rs.size(); ++i) {
+      const PeerResult& r = rs[i];
+      o << "    {\"name\": \"" << r.name << "\", \"ok\": " << (r.ok ? "true" : "false")
+        << ", \"error\": \"" << r.error << "\", \"first_ms\": " << median(r.first_s) * 1e3
+        << ", \"first_best_ms\": " << best(r.first_s) * 1e3
+        << ", \"first_expansions\": " << r.first_exp
+        << ", \"replan_ms\": " << median(r.replan_s) * 1e3
+        << ", \"replan_best_ms\": " << best(r.replan_s) * 1e3
+        << ", \"replan_expansions\": " << r.replan_exp
+        << ", \"fresh_ms\": " << median(r.fresh_s) * 1e3
+        << ", \"fresh_expansions\": " << r.fresh_exp
+        << ", \"limit_ms\": " << median(r.limit_s) * 1e3
+        << ", \"limit_expansions\": " << r.limit_exp
+        << ", \"limit_after_ms\": " << median(r.limit_after_s) * 1e3 << ", \"cost\": " << r.cost
+        << ", \"cost_after\": " << r.cost_after << "}" << (i + 1 < rs.size() ? "," : "") << "\n";
+    }
+    o << "  ]\n}\n";
+  }
+  std::printf("\n%d failed\n", failed);
+  return failed == 0 ? 0 : 1;
+}
+
 void usage() {
   std::printf(
       "usage: auvplan bench [--quick] [--json FILE] [--filter SUBSTR] [--repeats N]\n"
@@ -708,6 +1051,9 @@ int bench_command(const std::vector<std::string>& args) {
       o.repeats = std::atoi(args[++i].c_str());
     } else if (a == "--movingai-dir" && has_next) {
       o.movingai_dir = args[++i];
+    } else if (a == "--peers") {
+      o.peers = true;
+      if (has_next && args[i + 1].rfind("--", 0) != 0) o.peers_dir = args[++i];
     } else if (a == "--footprint") {
       print_footprint();
       return 0;
@@ -723,6 +1069,7 @@ int bench_command(const std::vector<std::string>& args) {
       return 2;
     }
   }
+  if (o.peers) return peers_command(o.peers_dir, o.json, o.repeats > 0 ? o.repeats : 7);
   if (!o.filter.empty() && o.workloads) o.scaling = false;
   const double t_begin = now();
   std::printf("machine: %u cores, %s; %s\n", std::thread::hardware_concurrency(),
@@ -742,8 +1089,8 @@ int bench_command(const std::vector<std::string>& args) {
   }
   if (o.scaling) {
     std::printf("\nscaling (plain, 20%% random, no corner cutting; replan = scenario a):\n");
-    std::printf("%-28s %10s %10s %10s %10s\n", "workload", "cells", "first_ms", "replan_ms",
-                "ns/exp");
+    std::printf("%-28s %10s %10s %10s %6s %10s %10s\n", "workload", "cells", "first_ms", "limit_ms",
+                "x_lim", "replan_ms", "ns/exp");
     for (const Spec& s : scaling_set(o)) {
       scaling.push_back(run_spec(s));
       const Result& r = scaling.back();
@@ -753,8 +1100,10 @@ int bench_command(const std::vector<std::string>& args) {
         continue;
       }
       const double f = median(r.first_s);
-      std::printf("%-28s %10llu %10.2f %10.3f %10.1f\n", s.name.c_str(),
-                  static_cast<unsigned long long>(r.cells), f * 1e3, median(r.sc[0].replan_s) * 1e3,
+      const double lim = median(r.limit_s);
+      std::printf("%-28s %10llu %10.2f %10.2f %6.2f %10.3f %10.1f\n", s.name.c_str(),
+                  static_cast<unsigned long long>(r.cells), f * 1e3, lim * 1e3,
+                  lim > 0 ? f / lim : 0.0, median(r.sc[0].replan_s) * 1e3,
                   f / median(r.first_exp) * 1e9);
       std::fflush(stdout);
     }
