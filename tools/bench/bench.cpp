@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -869,6 +870,14 @@ struct PeerResult {
   double cost = 0, cost_after = 0;
 };
 
+// The peer runs are timed in this thread's CPU time: on a shared machine
+// the wall clock also counts the time other jobs hold the core.
+double cpu_now() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double best(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
 }
@@ -925,11 +934,11 @@ PeerResult run_peer(const std::string& dir, const PeerProblem& pp, int repeats) 
           (void)p.set_blocked(Cell{x, y, 0}, true);
       }
     }
-    double t0 = now();
+    double t0 = cpu_now();
     (void)p.set_goal(goal);
     (void)p.set_start(pp.start);
     Status st = p.plan();
-    double t1 = now();
+    double t1 = cpu_now();
     r.first_s.push_back(t1 - t0);
     r.first_exp = static_cast<double>(p.stats().search.expansions);
     r.cost = p.start_cost();
@@ -937,30 +946,30 @@ PeerResult run_peer(const std::string& dir, const PeerProblem& pp, int repeats) 
     std::uint64_t e0 = p.stats().search.expansions;
     (void)p.set_start(pp.new_start);
     (void)p.set_box(pp.box_lo, pp.box_hi, true);
-    t0 = now();
+    t0 = cpu_now();
     st = p.plan();
-    t1 = now();
+    t1 = cpu_now();
     r.replan_s.push_back(t1 - t0);
     r.replan_exp = static_cast<double>(p.stats().search.expansions - e0);
     r.cost_after = p.start_cost();
     if (st != Status::kOk) fail(std::string("replan: ") + status_name(st));
     e0 = p.stats().search.expansions;
-    t0 = now();
+    t0 = cpu_now();
     (void)p.set_goal(goal);  // restart on the changed map
     st = p.plan();
-    t1 = now();
+    t1 = cpu_now();
     r.fresh_s.push_back(t1 - t0);
     r.fresh_exp = static_cast<double>(p.stats().search.expansions - e0);
     if (st != Status::kOk || !close_to(p.start_cost(), r.cost_after, 1e-9))
       fail("fresh plan on the changed map differs from the replan");
-    t0 = now();
+    t0 = cpu_now();
     const double lim = before.plan(pp.start, goal);
-    t1 = now();
+    t1 = cpu_now();
     r.limit_s.push_back(t1 - t0);
     r.limit_exp = static_cast<double>(before.expansions());
-    t0 = now();
+    t0 = cpu_now();
     const double lim_after = after.plan(pp.new_start, goal);
-    t1 = now();
+    t1 = cpu_now();
     r.limit_after_s.push_back(t1 - t0);
     if (!close_to(lim, r.cost, 1e-9) || !close_to(lim_after, r.cost_after, 1e-9))
       fail("limit A* cost differs");
@@ -972,7 +981,7 @@ PeerResult run_peer(const std::string& dir, const PeerProblem& pp, int repeats) 
 }
 
 int peers_command(const std::string& dir, const std::string& json, int repeats) {
-  std::printf("machine: %u cores, %s; peer maps in %s, %d repeats (median, best)\n",
+  std::printf("machine: %u cores, %s; peer maps in %s, %d repeats (median, best; thread CPU ms)\n",
               std::thread::hardware_concurrency(), cpu_model().c_str(), dir.c_str(), repeats);
   std::printf("%-22s %15s %9s %15s %9s %15s %9s %9s %9s %12s %12s\n", "map", "first_ms",
               "first_exp", "replan_ms", "rep_exp", "fresh_ms", "fresh_exp", "limit_ms", "lim_aft",
@@ -1001,7 +1010,8 @@ int peers_command(const std::string& dir, const std::string& json, int repeats) 
     o.precision(9);
     o << "{\n  \"machine\": {\"nproc\": " << std::thread::hardware_concurrency() << ", \"cpu\": \""
       << cpu_model() << "\", \"compiler\": \"" << __VERSION__ << "\"},\n  \"repeats\": " << repeats
-      << ",\n  \"units\": \"ms; _ms medians, _best_ms minima over the repeats\",\n  \"peers\": [\n";
+      << ",\n  \"units\": \"thread CPU time in ms; _ms medians, _best_ms minima over the "
+         "repeats\",\n  \"peers\": [\n";
     for (std::size_t i = 0; i < rs.size(); ++i) {
       const PeerResult& r = rs[i];
       o << "    {\"name\": \"" << r.name << "\", \"ok\": " << (r.ok ? "true" : "false")
