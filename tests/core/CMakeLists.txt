@@ -77,7 +77,6 @@ set_tests_properties(core.movingai.maze PROPERTIES LABELS "core;heavy")
 
 # The replan bound (<= 2 expansions per vertex touched): the Moving AI maze
 # case skips loudly without the data; seeded mazes and maps need none.
+# (core_test has AUVPLAN_MOVINGAI_DEFAULT_DIR.)
 auvplan_core_test(core_replan_maze_test replan_maze_test.cpp)
-target_compile_definitions(core_replan_maze_test PRIVATE
-  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MOVINGAI_DEFAULT_DIR}")
 add_subdirectory(cost)
