@@ -5,6 +5,7 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <poll.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <time.h>
@@ -60,13 +61,33 @@ void SocketCanBus::close() {
   fd_ = -1;
 }
 
-Status SocketCanBus::open(const char* ifname, const std::uint32_t* ids, std::size_t n_ids,
-                          const SocketCanOptions& options) {
+void SocketCanBus::reset(const SocketCanOptions& options) {
   close();
   state_ = hal::CanBusState();
   stats_ = SocketCanStats();
   last_rx_realtime_ns_ = 0;
   ifname_[0] = '\0';
+  bus_off_probe_ns_ = std::uint64_t{options.bus_off_probe_ms} * 1000000U;
+  next_probe_ns_ = 0;
+}
+
+Status SocketCanBus::adopt(int fd, const char* ifname, const SocketCanOptions& options) {
+  reset(options);
+  if (fd < 0) return Status::error("CAN: adopt: invalid socket %d", fd);
+  if (ifname == nullptr || ifname[0] == '\0') return Status::error("CAN: empty interface name");
+  const std::size_t name_len = std::strlen(ifname);
+  if (name_len >= sizeof ifname_) {
+    return Status::error("CAN %s: interface name longer than %zu characters", ifname,
+                         sizeof ifname_ - 1);
+  }
+  std::memcpy(ifname_, ifname, name_len + 1);
+  fd_ = fd;
+  return Status::ok_status();
+}
+
+Status SocketCanBus::open(const char* ifname, const std::uint32_t* ids, std::size_t n_ids,
+                          const SocketCanOptions& options) {
+  reset(options);
 
   if (ifname == nullptr || ifname[0] == '\0') return Status::error("CAN: empty interface name");
   const std::size_t name_len = std::strlen(ifname);
@@ -150,7 +171,14 @@ hal::CanStatus SocketCanBus::send(const hal::CanFrame& frame, std::uint32_t time
     ++state_.tx_failures;
     return hal::CanStatus::kError;
   }
-  if (state_.bus_off) return hal::CanStatus::kBusOff;
+  if (state_.bus_off) {
+    // Latched by an error frame; the kernel decides when it ends (send()).
+    const std::uint64_t now = clock_ns(CLOCK_MONOTONIC);
+    if (now < next_probe_ns_) return hal::CanStatus::kBusOff;
+    next_probe_ns_ = now + bus_off_probe_ns_;
+    ++stats_.bus_off_probes;
+    if (!link_running()) return hal::CanStatus::kBusOff;  // no carrier: still bus-off
+  }
 
   can_frame raw{};
   raw.can_id = frame.id;
@@ -168,9 +196,14 @@ hal::CanStatus SocketCanBus::send(const hal::CanFrame& frame, std::uint32_t time
     const ssize_t n = ::write(fd_, &raw, sizeof raw);
     if (n == static_cast<ssize_t>(sizeof raw)) {
       ++stats_.tx_frames;
+      if (state_.bus_off) {  // the probe went through: the controller is back
+        state_.bus_off = false;
+        ++stats_.bus_off_probe_clears;
+      }
       return hal::CanStatus::kOk;
     }
     const int err = n < 0 ? errno : EIO;
+    if (state_.bus_off) return hal::CanStatus::kBusOff;  // probe refused: stay latched
     const bool queue_full = err == EAGAIN || err == EWOULDBLOCK || err == ENOBUFS;
     if (!queue_full) {
       ++state_.tx_failures;
@@ -270,16 +303,34 @@ hal::CanStatus SocketCanBus::receive(hal::RxFrame& out) {
   return hal::CanStatus::kWouldBlock;  // more may be queued; poll will say so
 }
 
+bool SocketCanBus::link_running() const {
+  ifreq ifr{};
+  std::memcpy(ifr.ifr_name, ifname_, sizeof ifname_);
+  if (::ioctl(fd_, SIOCGIFFLAGS, &ifr) != 0) return false;
+  const auto flags = static_cast<unsigned int>(ifr.ifr_flags);
+  return (flags & IFF_UP) != 0U && (flags & IFF_RUNNING) != 0U;
+}
+
 void SocketCanBus::note_error_frame(const hal::CanFrame& f) {
   ++state_.error_frames;
-  if ((f.id & CAN_ERR_BUSOFF) != 0) state_.bus_off = true;
+  if ((f.id & CAN_ERR_BUSOFF) != 0) {
+    if (!state_.bus_off) {
+      // The first probe comes one period after the bus-off, not at once.
+      next_probe_ns_ = clock_ns(CLOCK_MONOTONIC) + bus_off_probe_ns_;
+    }
+    state_.bus_off = true;
+  }
   if ((f.id & CAN_ERR_RESTARTED) != 0) state_.bus_off = false;
   if ((f.id & CAN_ERR_CRTL) != 0 && f.len > 1) {
     const std::uint8_t ctrl = f.data[1];
     if ((ctrl & (CAN_ERR_CRTL_RX_PASSIVE | CAN_ERR_CRTL_TX_PASSIVE)) != 0) {
       state_.error_passive = true;
     }
-    if ((ctrl & CAN_ERR_CRTL_ACTIVE) != 0) state_.error_passive = false;
+    // Error-active is the state after a restart: not bus-off either.
+    if ((ctrl & CAN_ERR_CRTL_ACTIVE) != 0) {
+      state_.error_passive = false;
+      state_.bus_off = false;
+    }
   }
 }
 

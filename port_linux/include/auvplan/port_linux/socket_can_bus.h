@@ -11,12 +11,14 @@ namespace auvplan::port_linux {
 
 /// Counters the hal state does not carry. They only go up.
 struct SocketCanStats {
-  std::uint32_t rx_frames = 0;        ///< frames returned by receive()
-  std::uint32_t rx_rejected = 0;      ///< reads of the wrong size (CAN FD, short)
-  std::uint32_t rx_errors = 0;        ///< recvmsg failures other than EAGAIN
-  std::uint32_t rx_no_timestamp = 0;  ///< frames without a kernel timestamp
-  std::uint32_t tx_frames = 0;        ///< frames the kernel accepted
-  std::uint32_t tx_invalid = 0;       ///< frames refused before reaching the kernel
+  std::uint32_t rx_frames = 0;             ///< frames returned by receive()
+  std::uint32_t rx_rejected = 0;           ///< reads of the wrong size (CAN FD, short)
+  std::uint32_t rx_errors = 0;             ///< recvmsg failures other than EAGAIN
+  std::uint32_t rx_no_timestamp = 0;       ///< frames without a kernel timestamp
+  std::uint32_t tx_frames = 0;             ///< frames the kernel accepted
+  std::uint32_t tx_invalid = 0;            ///< frames refused before reaching the kernel
+  std::uint32_t bus_off_probes = 0;        ///< link checks made while latched bus-off
+  std::uint32_t bus_off_probe_clears = 0;  ///< latches cleared by a probe write the kernel took
 };
 
 struct SocketCanOptions {
@@ -24,6 +26,10 @@ struct SocketCanOptions {
   int rcvbuf_bytes = 0;
   /// Also receive controller error frames (bus-off, error-passive, ...).
   bool error_frames = true;
+  /// While latched bus-off, send() checks the link at most this often and,
+  /// if the interface is up with carrier, writes the frame as a probe (see
+  /// send()). 0 checks on every send (tests).
+  std::uint32_t bus_off_probe_ms = 1000;
 };
 
 /// One CAN_RAW socket bound to one interface. Non-blocking; not thread-safe
@@ -39,7 +45,7 @@ class SocketCanBus final : public hal::CanBus {
   static constexpr std::uint32_t kTxBackoffUs = 200;
 
   SocketCanBus() = default;
-  ~SocketCanBus() override;
+  ~SocketCanBus();
   SocketCanBus(const SocketCanBus&) = delete;
   SocketCanBus& operator=(const SocketCanBus&) = delete;
 
@@ -53,6 +59,17 @@ class SocketCanBus final : public hal::CanBus {
   [[nodiscard]] Status open(const char* ifname, const std::uint32_t* ids, std::size_t n_ids,
                             const SocketCanOptions& options = SocketCanOptions());
 
+  /// Takes ownership of `fd`, a socket already set up as open() would (bound
+  /// CAN_RAW, filters, SO_TIMESTAMPNS, non-blocking), e.g. one handed over
+  /// by a privileged supervisor; `ifname` names its interface (the link
+  /// check while bus-off asks about it). Any datagram socket of 16-byte
+  /// can_frame records works, which is how the host tests drive this class
+  /// without PF_CAN (an AF_UNIX SOCK_SEQPACKET pair). Fails, leaving the bus
+  /// closed and `fd` open (the caller still owns it), if fd < 0 or the name
+  /// is empty or too long. Closes a socket left open first. O(1).
+  [[nodiscard]] Status adopt(int fd, const char* ifname,
+                             const SocketCanOptions& options = SocketCanOptions());
+
   /// Closes the socket (idempotent). send/receive then return kError.
   void close();
 
@@ -62,9 +79,21 @@ class SocketCanBus final : public hal::CanBus {
   [[nodiscard]] const char* ifname() const { return ifname_; }
 
   /// Non-blocking write; with timeout_us > 0 waits (poll POLLOUT, or a short
-  /// backoff on ENOBUFS) until the deadline. kBusOff without writing while
-  /// the controller is bus-off. Frames with len > 8 or an ID out of range
-  /// are refused with kError. Cost: one write(2), plus waits on a full queue.
+  /// backoff on ENOBUFS) until the deadline. Frames with len > 8 or an ID
+  /// out of range are refused with kError.
+  ///
+  /// Bus-off: a CAN_ERR_BUSOFF error frame latches state().bus_off, and
+  /// send() then returns kBusOff without writing. The latch is cleared by
+  /// CAN_ERR_RESTARTED, by a CAN_ERR_CRTL frame saying error-active, or by
+  /// the kernel: at most once per bus_off_probe_ms, send() asks for the
+  /// interface flags (SIOCGIFFLAGS) and, if it is up with carrier
+  /// (IFF_RUNNING; Linux CAN drivers drop carrier while bus-off and raise
+  /// it on restart), writes this frame; when the kernel takes it the latch
+  /// is cleared and kOk returned. So a lost restart frame (the error-frame
+  /// socket may overflow) delays TX by at most bus_off_probe_ms, never for
+  /// good. A probe the kernel refuses keeps the latch (kBusOff).
+  /// Cost: one write(2), plus waits on a full queue; while latched, one
+  /// ioctl(2) and one write(2) per probe period.
   [[nodiscard]] hal::CanStatus send(const hal::CanFrame& frame, std::uint32_t timeout_us) override;
 
   /// Reads at most one frame (one recvmsg, plus at most kMaxSkipsPerReceive
@@ -81,12 +110,16 @@ class SocketCanBus final : public hal::CanBus {
 
  private:
   void note_error_frame(const hal::CanFrame& frame);
+  [[nodiscard]] bool link_running() const;
+  void reset(const SocketCanOptions& options);
 
   int fd_ = -1;
   char ifname_[16] = {};  // IFNAMSIZ
   hal::CanBusState state_;
   SocketCanStats stats_;
   std::uint64_t last_rx_realtime_ns_ = 0;
+  std::uint64_t bus_off_probe_ns_ = 0;  // probe period
+  std::uint64_t next_probe_ns_ = 0;     // CLOCK_MONOTONIC of the next probe
 };
 
 }  // namespace auvplan::port_linux
