@@ -46,8 +46,6 @@ struct CanBusState {
 /// Not thread-safe: one owner calls it from one thread.
 class CanBus {
  public:
-  virtual ~CanBus() = default;
-
   /// Queues `frame`. timeout_us == 0 means non-blocking (kWouldBlock when the
   /// TX queue is full); otherwise waits at most timeout_us. O(1).
   [[nodiscard]] virtual CanStatus send(const CanFrame& frame, std::uint32_t timeout_us) = 0;
@@ -58,6 +56,17 @@ class CanBus {
 
   /// Current controller state and counters. O(1).
   [[nodiscard]] virtual CanBusState state() const = 0;
+
+ protected:
+  // Not deletable through the interface: no virtual destructor, so a
+  // port's vtable has no deleting destructor and needs no operator delete
+  // (no heap on bare metal). Ports are final classes owned by value.
+  CanBus() = default;
+  ~CanBus() = default;
+  CanBus(const CanBus&) = default;
+  CanBus& operator=(const CanBus&) = default;
+  CanBus(CanBus&&) = default;
+  CanBus& operator=(CanBus&&) = default;
 };
 
 }  // namespace auvplan::hal
