@@ -1,5 +1,6 @@
-# Bare-metal example (AUVPLAN_BARE_METAL, arm-none-eabi): proves that core
-# (and node) link without an OS, and reports their flash and static RAM.
+# Bare-metal example (AUVPLAN_BARE_METAL, arm-none-eabi): proves that core,
+# node and a hal port link without an OS or heap, and reports their flash and
+# static RAM.
 add_executable(auvplan-firmware-example main.cpp)
 set_target_properties(auvplan-firmware-example PROPERTIES SUFFIX ".elf")
 auvplan_warnings(auvplan-firmware-example)
@@ -21,3 +22,13 @@ if(AUVPLAN_SIZE_TOOL)
     COMMAND ${AUVPLAN_SIZE_TOOL} --format=berkeley $<TARGET_FILE:auvplan-firmware-example>
     COMMENT "Code size and static RAM (bytes) of the firmware example")
 endif()
+
+# The linked image must hold no heap, exception, RTTI or stdio symbol (what
+# the linker pulled in for the whole program, port vtables included): the
+# build fails otherwise (tools/checks/check_firmware_symbols.sh).
+find_program(AUVPLAN_NM_TOOL NAMES arm-none-eabi-nm nm HINTS ${_bin_dir})
+add_custom_command(TARGET auvplan-firmware-example POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E env NM=${AUVPLAN_NM_TOOL}
+          ${PROJECT_SOURCE_DIR}/tools/checks/check_firmware_symbols.sh
+          $<TARGET_FILE:auvplan-firmware-example>
+  COMMENT "No heap, exception, RTTI or stdio symbols in the linked firmware")
