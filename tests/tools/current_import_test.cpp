@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -367,6 +369,182 @@ TEST(CurrentImportHostile, FuzzRegressionsRejectedUnderMemoryLimit) {
     EXPECT_NE(o.err.find(it->reason), std::string::npos) << name << ": " << o.err;
   }
   EXPECT_GE(libnetcdf, 3);
+}
+
+// ---- crash isolation (tools/cli/cmd_current_import.cpp) ----------------------
+// libnetcdf runs in a child process under RLIMIT_AS / RLIMIT_CPU, without
+// core dumps; the CLI turns a crash, a time-out or an allocation beyond the
+// limit into exit 3 naming the file, and writes its output through a
+// temporary renamed on success. Under a sanitizer the import runs in-process
+// (no isolation), so these tests skip there.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+
+/// Sets an environment variable for the CLI runs in one scope.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { ::setenv(name, value, 1); }
+  ~ScopedEnv() { ::unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+std::vector<std::string> core_files() {
+  std::vector<std::string> found;
+  for (const auto& e : fs::directory_iterator(fs::current_path())) {
+    const std::string n = e.path().filename().string();
+    if (n == "core" || n.rfind("core.", 0) == 0) found.push_back(n);
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+std::vector<std::string> files_in(const fs::path& d) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(d)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+struct IsolatedRun {
+  Outcome outcome;
+  std::vector<std::string> out_dir;  ///< files left in the output directory
+};
+
+// One import into a fresh directory that already holds an older FIELD.txt.
+IsolatedRun import_isolated(const std::string& tag, const fs::path& nc,
+                            const std::vector<std::string>& extra = {}) {
+  const fs::path grid =
+      scenario("giso.yaml", "grid: {size: [4, 3, 2]}\nstart: [0, 0, 0]\ngoal: [3, 2, 1]\n");
+  const fs::path out_dir = dir() / ("iso_" + tag);
+  fs::remove_all(out_dir);
+  fs::create_directories(out_dir);
+  write_text(out_dir / "field.txt", "previous\n");
+  std::vector<std::string> args = {
+      "current",  "import",        nc.string(),   "--grid", grid.string(),
+      "--origin", "10,20",         "--cell-size", "1500",   "--time",
+      "0",        "--depth-range", "0:10",        "-o",     (out_dir / "field.txt").string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  IsolatedRun r;
+  r.outcome = run_cli(args);
+  r.out_dir = files_in(out_dir);
+  EXPECT_EQ(read_text(out_dir / "field.txt"), "previous\n") << tag << ": output touched";
+  return r;
+}
+
+// Every kept libnetcdf crash input, with the header check switched off so
+// the bytes reach nc_open: exit 3 and what happened, no core dump, the old
+// output untouched and no temporary left. (In-process, these crash the CLI
+// with SIGSEGV / SIGFPE, as they did before the header check.)
+TEST(CurrentImportHostile, LibnetcdfCrashInputsAreIsolatedWithoutTheHeaderCheck) {
+  if (kSanitized) GTEST_SKIP() << "the import runs in-process under a sanitizer";
+  const fs::path regress = fs::path(AUVPLAN_SOURCE_DIR) / "tests/fuzz/regressions/current_import";
+  const std::vector<std::string> cores_before = core_files();
+  ScopedEnv skip("AUVPLAN_SKIP_NETCDF_HEADER_CHECK", "1");
+  int replayed = 0;
+  for (const auto& e : fs::directory_iterator(regress)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("libnetcdf_", 0) != 0) continue;
+    const std::string bytes = read_text(e.path());
+    ASSERT_FALSE(bytes.empty()) << name;
+    ASSERT_EQ(static_cast<unsigned char>(bytes[0]) & 1U, 0U) << name << ": not a NetCDF input";
+    const fs::path nc = dir() / (name + ".nc");
+    write_text(nc, bytes.substr(1));
+    const IsolatedRun r = import_isolated(name, nc);
+    ++replayed;
+    EXPECT_EQ(r.outcome.code, 3) << name << ": " << r.outcome.err;
+    EXPECT_EQ(r.outcome.err.rfind(nc.string() + ": ", 0), 0U) << name << ": " << r.outcome.err;
+    const bool crashed =
+        r.outcome.err.find("the NetCDF parser crashed: signal ") != std::string::npos;
+    const bool memory = r.outcome.err.find("MB memory limit") != std::string::npos;
+    EXPECT_TRUE(crashed || memory) << name << ": " << r.outcome.err;
+    if (name.find("fpe") != std::string::npos) {
+      EXPECT_NE(r.outcome.err.find("signal 8 (SIGFPE"), std::string::npos) << r.outcome.err;
+    }
+    EXPECT_EQ(r.out_dir, std::vector<std::string>{"field.txt"}) << name;
+  }
+  EXPECT_GE(replayed, 3);
+  EXPECT_EQ(core_files(), cores_before);
+}
+
+// The other ways the parsing process can end, injected (test-only switch
+// AUVPLAN_TEST_IMPORT_FAULT, run in the child before the import).
+TEST(CurrentImportHostile, TimeOutAllocationAndAbortInTheParserAreExitThree) {
+  if (kSanitized) GTEST_SKIP() << "the import runs in-process under a sanitizer";
+  if (!have_ncgen()) GTEST_SKIP() << "ncgen (netcdf-bin) not installed";
+  const fs::path nc = make_nc("iso_ok", cdl_a());
+  const std::vector<std::string> cores_before = core_files();
+  {
+    ScopedEnv fault("AUVPLAN_TEST_IMPORT_FAULT", "spin");
+    const auto t0 = std::chrono::steady_clock::now();
+    const IsolatedRun r = import_isolated("spin", nc, {"--max-cpu", "1"});
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.outcome.code, 3) << r.outcome.err;
+    EXPECT_NE(r.outcome.err.find(nc.string() + ": parsing took over 1 s of CPU time"),
+              std::string::npos)
+        << r.outcome.err;
+    EXPECT_EQ(r.out_dir, std::vector<std::string>{"field.txt"});
+    EXPECT_LT(s, 30.0);
+  }
+  {
+    ScopedEnv fault("AUVPLAN_TEST_IMPORT_FAULT", "alloc");
+    const IsolatedRun r = import_isolated("alloc", nc, {"--max-memory", "256"});
+    EXPECT_EQ(r.outcome.code, 3) << r.outcome.err;
+    EXPECT_NE(r.outcome.err.find(nc.string() + ": parsing exceeded the 256 MB memory limit"),
+              std::string::npos)
+        << r.outcome.err;
+    EXPECT_EQ(r.out_dir, std::vector<std::string>{"field.txt"});
+  }
+  {
+    ScopedEnv fault("AUVPLAN_TEST_IMPORT_FAULT", "abort");
+    const IsolatedRun r = import_isolated("abort", nc, {"--json"});
+    EXPECT_EQ(r.outcome.code, 3) << r.outcome.err;
+    EXPECT_NE(r.outcome.err.find(nc.string() + ": the NetCDF parser crashed: signal 6 (SIGABRT"),
+              std::string::npos)
+        << r.outcome.err;
+    const json j = json::parse(r.outcome.out);
+    EXPECT_EQ(j["status"], "invalid_input");
+    EXPECT_EQ(r.out_dir, std::vector<std::string>{"field.txt"});
+  }
+  EXPECT_EQ(core_files(), cores_before);
+  // Without a fault the same file imports, renamed over the old output,
+  // and no temporary is left beside it.
+  const IsolatedRun ok = [&] {
+    const fs::path grid =
+        scenario("giso.yaml", "grid: {size: [4, 3, 2]}\nstart: [0, 0, 0]\ngoal: [3, 2, 1]\n");
+    const fs::path out_dir = dir() / "iso_success";
+    fs::remove_all(out_dir);
+    fs::create_directories(out_dir);
+    write_text(out_dir / "field.txt", "previous\n");
+    IsolatedRun r;
+    r.outcome = run_cli({"current", "import", nc.string(), "--grid", grid.string(), "--origin",
+                         "10,20", "--cell-size", "1500", "--time", "0", "--depth-range", "0:10",
+                         "-o", (out_dir / "field.txt").string()});
+    r.out_dir = files_in(out_dir);
+    EXPECT_EQ(read_text(out_dir / "field.txt").rfind("auvplan-current 1\n", 0), 0U);
+    return r;
+  }();
+  EXPECT_EQ(ok.outcome.code, 0) << ok.outcome.err;
+  EXPECT_EQ(ok.out_dir, std::vector<std::string>{"field.txt"});
+}
+
+TEST(CurrentImportHostile, LimitOptionsAreChecked) {
+  for (const char* bad : {"0", "-5", "12x", "", "63"}) {
+    const Outcome o = run_cli({"current", "import", "x.nc", "--grid", "g.yaml", "--origin", "1,2",
+                               "--cell-size", "5", "-o", "o.txt", "--max-memory", bad});
+    EXPECT_EQ(o.code, 1) << bad;
+    EXPECT_NE(o.err.find("bad value for --max-memory"), std::string::npos) << o.err;
+  }
+  const Outcome o = run_cli({"current", "import", "x.nc", "--grid", "g.yaml", "--origin", "1,2",
+                             "--cell-size", "5", "-o", "o.txt", "--max-cpu", "0"});
+  EXPECT_EQ(o.code, 1);
+  EXPECT_NE(o.err.find("bad value for --max-cpu"), std::string::npos) << o.err;
 }
 
 }  // namespace

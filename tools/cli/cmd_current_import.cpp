@@ -2,11 +2,25 @@
 // (HYCOM water_u/water_v, Copernicus uo/vo, or by standard_name) resampled
 // onto a scenario's grid and written as a current field file
 // (current_file.h). Method and policies: docs/tools.md.
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +46,7 @@ const char* const kHelp =
     "                              --cell-size METRES -o FIELD.txt\n"
     "                              [--u VAR] [--v VAR] [--w VAR] [--time T]\n"
     "                              [--depth-range A:B] [--json]\n"
+    "                              [--max-memory MB] [--max-cpu S]\n"
     "\n"
     "Resamples a CF-convention NetCDF current onto SCENARIO's grid and writes\n"
     "a current field file for `current: {file: FIELD.txt}`.\n"
@@ -48,6 +63,13 @@ const char* const kHelp =
     "  --cell-size M    horizontal cell size in metres (flat earth about origin)\n"
     "  -o FILE          output current field file\n"
     "  --json           print a JSON summary on stdout\n"
+    "  --max-memory MB  address-space limit of the parsing process (default 1024)\n"
+    "  --max-cpu S      CPU-time limit of the parsing process (default 60)\n"
+    "\n"
+    "The NetCDF file is parsed (libnetcdf) in a child process under these\n"
+    "limits, without core dumps: a crash, a time-out or an allocation beyond\n"
+    "the limit is reported as invalid input (exit 3). The output is written to\n"
+    "a temporary file and renamed over FIELD.txt only on success.\n"
     "\n"
     "Land and fill values: corners without data are left out of the\n"
     "interpolation; a cell with no valid corner is unknown and gets zero\n"
@@ -58,6 +80,22 @@ const char* const kHelp =
 struct ImportError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// The parse needed more memory than the limit (std::bad_alloc, NC_ENOMEM).
+struct MemoryLimitError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Test-only switches (docs/reliability.md): set to "1" to skip the classic
+// header check, so the kept libnetcdf crash inputs reach nc_open; and a
+// fault ("spin", "abort", "alloc") injected in the parsing process.
+const char* const kSkipHeaderCheckEnv = "AUVPLAN_SKIP_NETCDF_HEADER_CHECK";
+const char* const kTestFaultEnv = "AUVPLAN_TEST_IMPORT_FAULT";
+
+bool env_is(const char* name, const char* value) {
+  const char* v = std::getenv(name);
+  return v != nullptr && std::strcmp(v, value) == 0;
+}
 
 bool parse_number(const std::string& s, double& v) {
   std::size_t used = 0;
@@ -129,9 +167,12 @@ class NcFile {
   explicit NcFile(const std::string& path) : path_(path) {
     // libnetcdf trusts the counts of a classic header (huge allocations,
     // SIGFPE, name overflows): check it first (netcdf_header_check.h).
-    const NetcdfHeaderCheck h = check_netcdf_file(path);
-    if (!h.ok) throw ImportError(path + ": " + h.field + ": " + h.reason);
+    if (!env_is(kSkipHeaderCheckEnv, "1")) {
+      const NetcdfHeaderCheck h = check_netcdf_file(path);
+      if (!h.ok) throw ImportError(path + ": " + h.field + ": " + h.reason);
+    }
     const int st = nc_open(path.c_str(), NC_NOWRITE, &id_);
+    if (st == NC_ENOMEM) throw MemoryLimitError(path + ": " + nc_strerror(st));
     if (st != NC_NOERR)
       throw ImportError(path + ": cannot open as NetCDF (" + nc_strerror(st) + ")");
   }
@@ -141,6 +182,7 @@ class NcFile {
 
   [[noreturn]] void fail(const std::string& why) const { throw ImportError(path_ + ": " + why); }
   void check(int st, const std::string& what) const {
+    if (st == NC_ENOMEM) throw MemoryLimitError(path_ + ": " + what + ": " + nc_strerror(st));
     if (st != NC_NOERR) fail(what + ": " + nc_strerror(st));
   }
 
@@ -281,6 +323,9 @@ struct Options {
   bool have_depth = false;
   double depth_a = 0.0, depth_b = 0.0;
   double lat0 = 0.0, lon0 = 0.0, cell = 0.0;
+  std::string write_to;  ///< where import() writes (a temporary renamed to `out`)
+  unsigned long max_memory_mb = 1024;
+  unsigned long max_cpu_s = 60;
 };
 
 nlohmann::ordered_json import(const Options& o) {
@@ -523,7 +568,7 @@ nlohmann::ordered_json import(const Options& o) {
       origin,
       std::to_string(unknown) + " unknown cells (land or fill: zero current), " +
           std::to_string(partial) + " interpolated from fewer corners"};
-  if (!write_current_file(o.out, g, comments)) throw ImportError(o.out + ": cannot write");
+  if (!write_current_file(o.write_to, g, comments)) throw ImportError(o.out + ": cannot write");
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   j["status"] = "ok";
   j["output"] = o.out;
@@ -536,6 +581,220 @@ nlohmann::ordered_json import(const Options& o) {
   j["v"] = vars[1].name;
   j["w"] = vars.size() > 2 ? nlohmann::ordered_json(vars[2].name) : nlohmann::ordered_json(nullptr);
   return j;
+}
+
+// ---- crash isolation --------------------------------------------------------
+// libnetcdf parses untrusted bytes; it has crashed (SIGSEGV, SIGFPE) and
+// allocated 1.2 GB on 1 KB files. So import() runs in a child process forked
+// before any output is opened, with RLIMIT_AS, RLIMIT_CPU and no core dump;
+// the parent turns every way the child can end into exit 0 or 3. Under a
+// sanitizer the import runs in-process instead: ASan/TSan reserve terabytes
+// of address space (RLIMIT_AS would fail every allocation) and libFuzzer
+// needs the parser's coverage in its own process.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kIsolate = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+constexpr bool kIsolate = false;
+#else
+constexpr bool kIsolate = true;
+#endif
+#else
+constexpr bool kIsolate = true;
+#endif
+
+/// What the parse produced: exit 0 (JSON summary) or 3 (message).
+struct ImportResult {
+  int code = 3;
+  std::string text;  ///< JSON summary when code == 0, else the message
+};
+
+std::string memory_message(const Options& o, const std::string& detail) {
+  return o.nc + ": parsing exceeded the " + std::to_string(o.max_memory_mb) + " MB memory limit (" +
+         detail + ")";
+}
+
+void inject_test_fault() {
+  if (env_is(kTestFaultEnv, "spin")) {
+    volatile unsigned long n = 0;
+    for (;;) n = n + 1;  // until RLIMIT_CPU
+  }
+  if (env_is(kTestFaultEnv, "abort")) std::abort();
+  if (env_is(kTestFaultEnv, "alloc")) {
+    std::vector<std::vector<char>> hog;
+    for (;;) hog.emplace_back(std::size_t{64} << 20, '\1');  // until std::bad_alloc
+  }
+}
+
+ImportResult import_here(const Options& o) {
+  try {
+    inject_test_fault();
+    return ImportResult{0, json_text(import(o))};
+  } catch (const ImportError& e) {
+    return ImportResult{3, e.what()};
+  } catch (const MemoryLimitError& e) {
+    return ImportResult{3, memory_message(o, e.what())};
+  } catch (const std::bad_alloc&) {
+    return ImportResult{3, memory_message(o, "std::bad_alloc")};
+  }
+}
+
+const char* signal_abbrev(int sig) {
+  switch (sig) {
+    case SIGSEGV: return "SIGSEGV";
+    case SIGBUS: return "SIGBUS";
+    case SIGFPE: return "SIGFPE";
+    case SIGILL: return "SIGILL";
+    case SIGABRT: return "SIGABRT";
+    case SIGTRAP: return "SIGTRAP";
+    case SIGSYS: return "SIGSYS";
+    case SIGXCPU: return "SIGXCPU";
+    case SIGXFSZ: return "SIGXFSZ";
+    case SIGKILL: return "SIGKILL";
+    case SIGTERM: return "SIGTERM";
+    case SIGPIPE: return "SIGPIPE";
+    default: return "signal";
+  }
+}
+
+// A limit already set on this process (e.g. `ulimit -v`) stays if lower:
+// a process cannot raise its hard limit.
+rlimit lowered(int resource, rlim_t soft, rlim_t hard) {
+  rlimit cur{};
+  if (getrlimit(resource, &cur) == 0 && cur.rlim_max != RLIM_INFINITY) {
+    hard = std::min(hard, cur.rlim_max);
+    soft = std::min(soft, hard);
+  }
+  return rlimit{soft, hard};
+}
+
+/// The memory limit in MB the child will run under (o's, or a lower one
+/// this process already has).
+unsigned long effective_memory_mb(const Options& o) {
+  const rlim_t mem = static_cast<rlim_t>(o.max_memory_mb) << 20;
+  return static_cast<unsigned long>(lowered(RLIMIT_AS, mem, mem).rlim_max >> 20);
+}
+
+[[noreturn]] void child_main(const Options& o, int out_fd) {
+  const rlim_t mem = static_cast<rlim_t>(o.max_memory_mb) << 20;
+  const rlimit as = lowered(RLIMIT_AS, mem, mem);
+  const rlimit cpu =
+      lowered(RLIMIT_CPU, static_cast<rlim_t>(o.max_cpu_s), static_cast<rlim_t>(o.max_cpu_s + 1));
+  const rlimit core{0, 0};
+  // No core file, also not through a core_pattern pipe (non-dumpable).
+  if (setrlimit(RLIMIT_CORE, &core) != 0 || prctl(PR_SET_DUMPABLE, 0, 0, 0, 0) != 0 ||
+      setrlimit(RLIMIT_AS, &as) != 0 || setrlimit(RLIMIT_CPU, &cpu) != 0) {
+    _exit(125);
+  }
+  ImportResult r = import_here(o);
+  // Status byte then the text; the parent reads until EOF.
+  std::string msg = std::string(1, static_cast<char>('0' + r.code)) + r.text;
+  const char* p = msg.data();
+  std::size_t left = msg.size();
+  while (left > 0) {
+    const ssize_t n = ::write(out_fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) _exit(126);
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  _exit(r.code);  // no atexit handlers, no second flush of the parent's buffers
+}
+
+/// Runs import_here(o) in a child under o's limits. Bounded by the limits:
+/// the CPU limit ends the child, and the parent waits at most
+/// 2 * max_cpu_s + 10 s of wall time (a child blocked in I/O is killed).
+ImportResult import_isolated(Options o) {
+  o.max_memory_mb = effective_memory_mb(o);  // for the messages (the child sets it again)
+  int fds[2] = {-1, -1};
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    return ImportResult{
+        3, o.nc + ": cannot start the parsing process (pipe: " + std::strerror(errno) + ")"};
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int err = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return ImportResult{
+        3, o.nc + ": cannot start the parsing process (fork: " + std::strerror(err) + ")"};
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    child_main(o, fds[1]);
+  }
+  ::close(fds[1]);
+
+  constexpr std::size_t kMaxReply = 1U << 20;
+  std::string reply;
+  bool timed_out = false;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::seconds(2 * o.max_cpu_s + 10);
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+        deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      timed_out = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int pr = ::poll(&pfd, 1, static_cast<int>(std::min<long long>(left.count(), 1000)));
+    if (pr < 0 && errno == EINTR) continue;
+    if (pr <= 0) continue;
+    char buf[4096];
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // EOF: the child is gone (or closed its end)
+    if (reply.size() < kMaxReply) reply.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  rusage ru{};
+  while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
+  }
+  const double cpu_s = static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+
+  const std::string limits = " (limits: " + std::to_string(o.max_memory_mb) + " MB, " +
+                             std::to_string(o.max_cpu_s) + " s CPU)";
+  if (timed_out) {
+    return ImportResult{3, o.nc + ": parsing took over " + std::to_string(2 * o.max_cpu_s + 10) +
+                               " s of wall time; the parsing process was killed"};
+  }
+  if (WIFSIGNALED(status)) {
+    const int sig = WTERMSIG(status);
+    if (sig == SIGXCPU || (sig == SIGKILL && cpu_s >= static_cast<double>(o.max_cpu_s))) {
+      return ImportResult{3, o.nc + ": parsing took over " + std::to_string(o.max_cpu_s) +
+                                 " s of CPU time (" + signal_abbrev(sig) +
+                                 "); the parsing process was stopped"};
+    }
+    return ImportResult{3, o.nc + ": the NetCDF parser crashed: signal " + std::to_string(sig) +
+                               " (" + signal_abbrev(sig) + ", " + strsignal(sig) + ")" + limits};
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if ((code == 0 || code == 3) && !reply.empty() && reply[0] == static_cast<char>('0' + code)) {
+    return ImportResult{code, reply.substr(1)};
+  }
+  return ImportResult{3, o.nc + ": the parsing process ended without a result (exit status " +
+                             std::to_string(code) + ")" + limits};
+}
+
+bool parse_limit(const std::string& v, unsigned long lo, unsigned long hi, unsigned long& out) {
+  if (v.empty() || v.size() > 9 || v.find_first_not_of("0123456789") != std::string::npos)
+    return false;
+  out = std::stoul(v);
+  return out >= lo && out <= hi;
+}
+
+std::string temp_output_path(const std::string& out) {
+  const std::size_t slash = out.find_last_of('/');
+  const std::string dir = slash == std::string::npos ? "" : out.substr(0, slash + 1);
+  const std::string base = slash == std::string::npos ? out : out.substr(slash + 1);
+  return dir + "." + base + ".tmp-" + std::to_string(::getpid());
 }
 
 #endif  // AUVPLAN_HAVE_NETCDF
@@ -570,7 +829,7 @@ int current_command(const std::vector<std::string>& args) {
     }
     const bool takes = a == "--u" || a == "--v" || a == "--w" || a == "--time" ||
                        a == "--depth-range" || a == "--grid" || a == "--origin" ||
-                       a == "--cell-size" || a == "-o";
+                       a == "--cell-size" || a == "-o" || a == "--max-memory" || a == "--max-cpu";
     if (takes) {
       if (i + 1 >= args.size()) {
         std::cerr << "auvplan current import: " << a << " needs a value\n";
@@ -587,6 +846,8 @@ int current_command(const std::vector<std::string>& args) {
       if (a == "--depth-range") ok = o.have_depth = parse_pair(v, ':', o.depth_a, o.depth_b);
       if (a == "--origin") ok = have_origin = parse_pair(v, ',', o.lat0, o.lon0);
       if (a == "--cell-size") ok = parse_number(v, o.cell) && o.cell > 0.0;
+      if (a == "--max-memory") ok = parse_limit(v, 64, 1UL << 20, o.max_memory_mb);
+      if (a == "--max-cpu") ok = parse_limit(v, 1, 86400, o.max_cpu_s);
       if (!ok) {
         std::cerr << "auvplan current import: bad value for " << a << ": '" << v << "'\n";
         return a == "--depth-range" || a == "--time" ? 3 : kExitUsage;
@@ -612,24 +873,34 @@ int current_command(const std::vector<std::string>& args) {
     std::cerr << "auvplan current import: --origin latitude must be within +-89 degrees\n";
     return 3;
   }
-  try {
-    const nlohmann::ordered_json j = import(o);
+  // Written to a temporary next to the output, renamed over it on success:
+  // FIELD.txt is never left half-written, whatever happens to the parser.
+  o.write_to = temp_output_path(o.out);
+  const ImportResult r = kIsolate ? import_isolated(o) : import_here(o);
+  if (r.code == 0 && std::rename(o.write_to.c_str(), o.out.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    (void)std::remove(o.write_to.c_str());
+    std::cerr << o.out << ": cannot write (rename: " << why << ")\n";
+    return 3;
+  }
+  if (r.code != 0) {
+    (void)std::remove(o.write_to.c_str());
+    std::cerr << r.text << "\n";
     if (json) {
-      std::cout << json_text(j) << "\n";
-    } else {
-      std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
-                << j["dims"][2] << " cells, " << j["unknown"]
-                << " unknown (land or fill: zero current), max |w| " << j["max_speed"] << " m/s\n";
-    }
-    return 0;
-  } catch (const ImportError& e) {
-    std::cerr << e.what() << "\n";
-    if (json) {
-      nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", e.what()}};
+      nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", r.text}};
       std::cout << json_text(j) << "\n";
     }
     return 3;
   }
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.text);
+  if (json) {
+    std::cout << json_text(j) << "\n";
+  } else {
+    std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
+              << j["dims"][2] << " cells, " << j["unknown"]
+              << " unknown (land or fill: zero current), max |w| " << j["max_speed"] << " m/s\n";
+  }
+  return 0;
 #endif
 }
 
