@@ -41,6 +41,12 @@ CPU_BLOCK_MAX = 0.5
 RSS_ANON_MAX_GROWTH_KB = 16    # 4 pages: no allocation after start-up
 HWM_MAX_GROWTH_KB = 256        # VmHWM also counts file pages (code first run in the flood)
 BUSOFF_GRACE_S = 0.02          # a frame sent in the tick that reads the bus-off frame
+# SocketCanBus ends a bus-off latch by itself: one probe write per
+# SocketCanOptions::bus_off_probe_ms (1 s), the first a period after the
+# bus-off frame; vcan has carrier, so the kernel takes it. TCG may wake the
+# node's timer late.
+BUSOFF_PROBE_S = 1.0
+BUSOFF_PROBE_LATE_S = 0.5
 # Frames the node may read between two DiagnosticsRx: max_rx per tick, at
 # most one tick per timer period (+10% for candump's timestamps vs the
 # node's snapshot times, +1 tick for the interval's ends).
@@ -365,19 +371,30 @@ def main():
         hb2 = run2["Heartbeat"]
         p21 = valid_plan(run2, 1, m[0x0A], grid, SCENARIO_GOAL, "run 2")
         c.check(any(e_pas < t < e_off for t, _ in hb2), "error-passive: heartbeats stopped")
-        off = [t for t in run2["outbound"] if e_off + BUSOFF_GRACE_S < t < e_rst]
-        c.check(not off, f"bus-off: {len(off)} node frames sent while bus-off")
-        again = first_plan(run2, p21["id"] if p21 else 1, e_rst)
+        # No restart frame comes before e_rst (it is "lost"): the node's
+        # first frame after the bus-off is the port's probe, a probe period
+        # later, and the plan goes out again from its header.
+        after_off = [t for t in run2["outbound"] if t > e_off + BUSOFF_GRACE_S]
+        t_back = after_off[0] if after_off else None
+        if c.check(t_back is not None and t_back < e_rst,
+                   "bus-off: the node stayed silent until the (late) restart frame: no recovery by itself"):
+            c.check(e_off + BUSOFF_PROBE_S - 0.05 <= t_back <= e_off + BUSOFF_PROBE_S + BUSOFF_PROBE_LATE_S,
+                    f"bus-off: first node frame {t_back - e_off:.3f} s after the bus-off "
+                    f"(expected the probe {BUSOFF_PROBE_S} s after it)")
+        else:
+            t_back = e_rst
+        again = first_plan(run2, p21["id"] if p21 else 1, t_back - 0.001)
         if c.check(again is not None and complete(again),
-                   "bus-off: the current plan was not sent again (header + all waypoints) after the restart"):
+                   "bus-off: the current plan was not sent again (header + all waypoints) after the recovery"):
             c.check(again["cells"] == p21["cells"], "bus-off: the plan sent again differs")
-        hb_rst = [(t, s) for t, s in hb2 if t > e_rst]
-        c.check(bool(hb_rst) and hb_rst[0][0] - e_rst < 1.2, "bus-off: no heartbeat within 1.2 s of the restart")
-        g2 = gaps(hb2, skip=[(e_off, e_rst)])
-        if again and hb_rst:
-            print(f"node_faults_check: bus-off {e_rst - e_off:.2f} s: {len(off)} node frames sent; after the restart plan "
-                  f"{again['id']} again from its header after {(again['t_header'] - e_rst) * 1000:.0f} ms, "
-                  f"heartbeat after {(hb_rst[0][0] - e_rst) * 1000:.0f} ms; heartbeat states "
+        hb_back = [(t, s) for t, s in hb2 if t >= t_back]
+        c.check(bool(hb_back) and hb_back[0][0] - t_back < 1.2, "bus-off: no heartbeat within 1.2 s of the recovery")
+        g2 = gaps(hb2, skip=[(e_off, t_back)])
+        if again and hb_back:
+            print(f"node_faults_check: bus-off: silent for {t_back - e_off:.3f} s, back by the probe "
+                  f"{t_back - e_rst:+.3f} s from the late restart frame; plan "
+                  f"{again['id']} again from its header after {(again['t_header'] - t_back) * 1000:.0f} ms, "
+                  f"heartbeat after {(hb_back[0][0] - t_back) * 1000:.0f} ms; heartbeat states "
                   f"{sorted({s['State'] for _, s in hb2})}; intervals outside bus-off "
                   f"{min(g for g, _ in g2):.3f}..{max(g for g, _ in g2):.3f} s; "
                   f"tx_deferred {facts.get('node2_tx_deferred')}")
@@ -393,20 +410,21 @@ def main():
             c.check(got == 4, f"run 2: FramesReceived went up by {got}, expected the 4 error frames")
         c.check(int(facts.get("node2_tx_deferred", "0")) > 0, "run 2: no deferred sends during bus-off")
         # DiagnosticsTx: error-passive after the first error frame; nothing
-        # during bus-off; the snapshot taken while bus-off (held longer than
-        # the status period) goes out first after the restart, BusOffCount 1;
-        # error-active again after CRTL_ACTIVE (the last frame of the run,
-        # a status period later); TxDeferred = the node's exit summary.
+        # during bus-off; after the recovery BusOffCount 1 (the first one is
+        # the snapshot taken while bus-off, BusState 2, if a status period
+        # fell inside it, else a fresh one: error-passive, 1); error-active
+        # again after CRTL_ACTIVE (the last frame of the run, a status period
+        # later); TxDeferred = the node's exit summary.
         tx2 = run2["DiagnosticsTx"]
         passive = [s for t, s in tx2 if e_pas < t < e_off]
         c.check(bool(passive) and all(s["BusState"] == 1 and s["BusOffCount"] == 0 for s in passive),
                 f"error-passive: DiagnosticsTx {passive} (expected BusState 1 error_passive, BusOffCount 0)")
-        after_rst = [(t, s) for t, s in tx2 if t > e_rst]
-        if c.check(bool(after_rst), "bus-off: no DiagnosticsTx after the restart"):
+        after_rst = [(t, s) for t, s in tx2 if t >= t_back]
+        if c.check(bool(after_rst), "bus-off: no DiagnosticsTx after the recovery"):
             first = after_rst[0][1]
-            c.check(first["BusState"] == 2 and first["BusOffCount"] == 1,
-                    f"bus-off: first DiagnosticsTx after the restart {first} (expected the bus-off snapshot: "
-                    "BusState 2, BusOffCount 1)")
+            c.check(first["BusState"] in (1, 2) and first["BusOffCount"] == 1,
+                    f"bus-off: first DiagnosticsTx after the recovery {first} (expected BusOffCount 1, "
+                    "BusState 2 bus_off or 1 error_passive)")
             last_t, last = after_rst[-1]
             c.check(last_t > e_act + 0.05 and last["BusState"] == 0 and last["BusOffCount"] == 1,
                     f"error-active: last DiagnosticsTx {last} at {last_t - e_act:+.3f} s from CRTL_ACTIVE "

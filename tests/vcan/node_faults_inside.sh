@@ -13,7 +13,8 @@
 #      node's IDs (0x18A0002x) to a pfifo of limit 0, so every send of the
 #      node gets ENOBUFS while the test can still talk to it; then a tbf
 #      (8 kbit/s) in that band: a plan published through a trickle;
-#   3. controller error frames: error-passive, bus-off, restarted, active.
+#   3. controller error frames: error-passive, bus-off (its restart frame
+#      lost: the port's probe ends it), a late restarted, active.
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
@@ -210,9 +211,12 @@ sleep 1
 send 20000004#0020000000000000  # CAN_ERR_CRTL, TX error-passive
 sleep 1.5
 send 20000040#0000000000000000  # CAN_ERR_BUSOFF
-sleep 1.8  # longer than the status period
+# The restart frame is "lost": none comes for 1.8 s. vcan keeps its carrier,
+# so the port's probe (one write per bus_off_probe_ms = 1 s while latched,
+# the kernel takes it) must end the bus-off by itself.
+sleep 1.8
 alive "bus-off"
-send 20000100#0000000000000000  # CAN_ERR_RESTARTED
+send 20000100#0000000000000000  # CAN_ERR_RESTARTED, late: changes nothing now
 sleep 1.2
 send 20000004#0040000000000000  # CAN_ERR_CRTL_ACTIVE
 sleep 1.3  # one more status period: DiagnosticsRx counts all four
