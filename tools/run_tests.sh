@@ -148,6 +148,8 @@ if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
   stage "fuzz: configure + build (clang)" fuzz_build
   stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-15}"
   stage "stack: -fcallgraph-info check" tools/checks/check_stack.sh "$prefix-stack"
+  # gcov line/branch figures of core, node, port_linux vs tools/checks/coverage_floors.txt
+  stage "coverage: core, node, port_linux" tools/checks/run_coverage.sh "$prefix-cov"
 fi
 
 echo

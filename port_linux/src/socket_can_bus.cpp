@@ -172,7 +172,7 @@ hal::CanStatus SocketCanBus::send(const hal::CanFrame& frame, std::uint32_t time
     return hal::CanStatus::kError;
   }
   if (state_.bus_off) {
-    // Latched by an error frame; the kernel decides when it ends (send()).
+    // Latched by an error frame: probe at most once per period (header).
     const std::uint64_t now = clock_ns(CLOCK_MONOTONIC);
     if (now < next_probe_ns_) return hal::CanStatus::kBusOff;
     next_probe_ns_ = now + bus_off_probe_ns_;
