@@ -18,6 +18,18 @@ TEST(StderrLog, WritesLevelAndMessageAndFiltersByLevel) {
   EXPECT_EQ(out, "WARN  queue at 90%\nERROR (null)\n");
 }
 
+TEST(StderrLog, NamesEveryLevel) {
+  StderrLog log(hal::LogLevel::kDebug);
+  testing::internal::CaptureStderr();
+  log.write(hal::LogLevel::kDebug, "a");
+  log.write(hal::LogLevel::kInfo, "b");
+  log.write(hal::LogLevel::kWarn, "c");
+  log.write(hal::LogLevel::kError, "d");
+  log.write(static_cast<hal::LogLevel>(9), "e");  // not a level: marked, still written
+  EXPECT_EQ(testing::internal::GetCapturedStderr(),
+            "DEBUG a\nINFO  b\nWARN  c\nERROR d\n????? e\n");
+}
+
 TEST(StderrLog, TruncatesLongMessagesKeepingTheNewline) {
   StderrLog log(hal::LogLevel::kDebug);
   const std::string longer(2000, 'z');
