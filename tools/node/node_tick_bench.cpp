@@ -32,6 +32,9 @@ using Planner = GridPlanner<3, CostModel<3>, false>;
 using Node = PlannerNode<Planner>;
 
 // Scripted bus: a ring of frames to receive, every send accepted and counted.
+// final, and the hal interface has a protected destructor: no deletion
+// through a base pointer (clang-tidy 14 does not look at final).
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 class BenchBus final : public hal::CanBus {
  public:
   static constexpr std::size_t kCap = 1024;
@@ -62,6 +65,9 @@ class BenchBus final : public hal::CanBus {
   std::size_t size_ = 0;
 };
 
+// final, and the hal interface has a protected destructor: no deletion
+// through a base pointer (clang-tidy 14 does not look at final).
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 class NullLog final : public hal::LogSink {
  public:
   void write(hal::LogLevel /*level*/, const char* /*message*/) override {}

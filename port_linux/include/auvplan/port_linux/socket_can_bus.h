@@ -35,6 +35,9 @@ struct SocketCanOptions {
 /// One CAN_RAW socket bound to one interface. Non-blocking; not thread-safe
 /// (one owner, one thread). Not copyable or movable (the fd is owned).
 /// open() is the only call that may take noticeable time; nothing allocates.
+// final, and the hal interface has a protected destructor: no deletion
+// through a base pointer (clang-tidy 14 does not look at final).
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 class SocketCanBus final : public hal::CanBus {
  public:
   /// Most IDs open() accepts in its filter list (kernel filters, one each).

@@ -8,6 +8,9 @@ namespace auvplan::port_linux {
 /// message (lines from several threads do not interleave below PIPE_BUF).
 /// Messages below min_level are dropped. No allocation; long messages are
 /// truncated to kMaxLine bytes.
+// final, and the hal interface has a protected destructor: no deletion
+// through a base pointer (clang-tidy 14 does not look at final).
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 class StderrLog final : public hal::LogSink {
  public:
   static constexpr int kMaxLine = 512;
