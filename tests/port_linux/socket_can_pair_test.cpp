@@ -91,7 +91,10 @@ SocketCanOptions probe_every(std::uint32_t ms) {
 TEST(SocketCanPair, SendsAndReceivesFramesWithKernelTimestamps) {
   Pair p;
   const int one = 1;
-  ASSERT_EQ(setsockopt(p.bus, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one), 0);
+  // qemu-user (the aarch64 test run) has no SO_TIMESTAMPNS: no stamps there.
+  const bool stamps = setsockopt(p.bus, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one) == 0;
+  const int stamps_errno = stamps ? ENOPROTOOPT : errno;
+  EXPECT_EQ(stamps_errno, ENOPROTOOPT);
   SocketCanBus bus;
   ASSERT_TRUE(bus.adopt(p.bus, "lo").ok());
   ASSERT_TRUE(bus.is_open());
@@ -121,7 +124,9 @@ TEST(SocketCanPair, SendsAndReceivesFramesWithKernelTimestamps) {
   EXPECT_EQ(rx.frame.flags, hal::CanFrame::kExtended);
   EXPECT_EQ(rx.frame.len, 3);
   EXPECT_EQ(rx.frame.data[2], 3);
-  EXPECT_NE(bus.last_rx_realtime_ns(), 0U);  // SO_TIMESTAMPNS from the kernel
+  if (stamps) {
+    EXPECT_NE(bus.last_rx_realtime_ns(), 0U);  // SO_TIMESTAMPNS from the kernel
+  }
   timespec now{};
   clock_gettime(CLOCK_MONOTONIC, &now);
   const std::uint64_t mono = static_cast<std::uint64_t>(now.tv_sec) * 1000000000ULL +
@@ -136,7 +141,7 @@ TEST(SocketCanPair, SendsAndReceivesFramesWithKernelTimestamps) {
   EXPECT_EQ(bus.receive(rx), hal::CanStatus::kWouldBlock);
   EXPECT_EQ(bus.stats().rx_frames, 3U);
   EXPECT_EQ(bus.stats().tx_frames, 2U);
-  EXPECT_EQ(bus.stats().rx_no_timestamp, 0U);
+  EXPECT_EQ(bus.stats().rx_no_timestamp, stamps ? 0U : 3U);
 }
 
 TEST(SocketCanPair, RejectsWrongSizedDatagramsAndInvalidFrames) {
