@@ -55,3 +55,6 @@ endforeach()
 set_tests_properties(core.movingai.arena PROPERTIES LABELS core)
 set_tests_properties(core.movingai.maze PROPERTIES LABELS "core;heavy")
 add_subdirectory(cost)
+
+# Line-of-sight waypoints against a brute-force segment/cell reference.
+auvplan_core_test(core_waypoints_test waypoints_test.cpp)
