@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "segment_reference.h"
 #include "test_rng.h"
 
 #include <auvplan/core/arena.h>
@@ -33,48 +34,9 @@ using auvplan::PathMetrics;
 using auvplan::PlannerConfig;
 using auvplan::Status;
 using auvplan::TurnMode;
+using auvplan_test::Contact;
+using auvplan_test::contact;
 using auvplan_test::Rng;
-
-// t = num / den with den > 0
-struct Frac {
-  std::int64_t num;
-  std::int64_t den;
-};
-bool less(const Frac& a, const Frac& b) { return a.num * b.den < b.num * a.den; }
-bool less_eq(const Frac& a, const Frac& b) { return a.num * b.den <= b.num * a.den; }
-
-enum class Contact { kNone, kTouch, kCross };
-
-// How the segment from the centre of a to the centre of b meets cell c
-// (the closed box c +- 0.5): brute-force slab test, exact.
-Contact contact(const Cell& a, const Cell& b, const Cell& c) {
-  Frac lo{0, 1};
-  Frac hi{1, 1};
-  const std::int64_t av[3] = {a.x, a.y, a.z};
-  const std::int64_t bv[3] = {b.x, b.y, b.z};
-  const std::int64_t cv[3] = {c.x, c.y, c.z};
-  for (int i = 0; i < 3; ++i) {
-    const std::int64_t d = bv[i] - av[i];
-    if (d == 0) {
-      if (av[i] != cv[i]) return Contact::kNone;  // |a - c| <= 0.5 for integers
-      continue;
-    }
-    // a + t d = c -+ 0.5  ->  t = (2 (c - a) -+ 1) / (2 d)
-    Frac t1{2 * (cv[i] - av[i]) - 1, 2 * d};
-    Frac t2{2 * (cv[i] - av[i]) + 1, 2 * d};
-    if (t1.den < 0) {
-      t1 = {-t1.num, -t1.den};
-      t2 = {-t2.num, -t2.den};
-    }
-    const Frac enter = less(t1, t2) ? t1 : t2;
-    const Frac exit = less(t1, t2) ? t2 : t1;
-    if (less(lo, enter)) lo = enter;
-    if (less(exit, hi)) hi = exit;
-  }
-  if (less(lo, hi)) return Contact::kCross;
-  if (less_eq(lo, hi)) return Contact::kTouch;
-  return Contact::kNone;
-}
 
 template <int kDim>
 bool reference_clear(const auvplan::Grid<kDim>& g, const CostModel<kDim>& cost, const Cell& a,

@@ -19,6 +19,7 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
+#include "../core/segment_reference.h"
 #include "cli_runner.h"
 #include "scenario.h"
 
@@ -135,7 +136,40 @@ class MapAt {
     return "";
   }
 
+  // A waypoint segment (DESIGN section 9): every cell it crosses is free
+  // and, past its first cell, farther than r_min from every obstacle; the
+  // cells it only touches are free unless corners may be cut. Brute force
+  // over the segment's bounding box (tests/core/segment_reference.h).
+  std::string check_segment(const Cell& a, const Cell& b) const {
+    for (int z = std::min(a.z, b.z); z <= std::max(a.z, b.z); ++z) {
+      for (int y = std::min(a.y, b.y); y <= std::max(a.y, b.y); ++y) {
+        for (int x = std::min(a.x, b.x); x <= std::max(a.x, b.x); ++x) {
+          const Cell c{x, y, z};
+          const auvplan_test::Contact k = auvplan_test::contact(a, b, c);
+          if (k == auvplan_test::Contact::kCross) {
+            if (blocked(c)) return "crosses an obstacle at " + format_cell(c, s_.dim);
+            if (!(c == a) && within_r_min(c)) return "crosses r_min at " + format_cell(c, s_.dim);
+          } else if (k == auvplan_test::Contact::kTouch && !s_.corner_cutting && blocked(c)) {
+            return "touches an obstacle's corner at " + format_cell(c, s_.dim);
+          }
+        }
+      }
+    }
+    return "";
+  }
+
  private:
+  bool within_r_min(const Cell& c) const {
+    const double r = s_.params.r_min;
+    for (const Key& k : blocked_) {
+      const double dx = std::get<0>(k) - c.x;
+      const double dy = std::get<1>(k) - c.y;
+      const double dz = std::get<2>(k) - c.z;
+      if (dx * dx + dy * dy + dz * dz <= r * r) return true;
+    }
+    return false;
+  }
+
   void paint(const Box& b, bool on) {
     for (int z = b.lo.z; z <= b.hi.z; ++z) {
       for (int y = b.lo.y; y <= b.hi.y; ++y) {
@@ -186,6 +220,25 @@ void check_plan(const Scenario& s, const json& plan, std::int64_t moves, const C
     length += std::sqrt(static_cast<double>(axes));
   }
   EXPECT_NEAR(plan.at("metrics").at("L").get<double>(), length, 1e-9) << what;
+  // waypoints: a subsequence of the path from its first to its last cell,
+  // every segment flyable on the same map, the cost bound kept
+  const std::vector<Cell> w = path_of(plan.at("waypoints"));
+  ASSERT_GE(w.size(), 1U) << what;
+  EXPECT_EQ(w.front(), p.front()) << what;
+  EXPECT_EQ(w.back(), p.back()) << what;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    while (at < p.size() && !(p[at] == w[i])) ++at;
+    ASSERT_LT(at, p.size()) << what << " waypoint " << i << " is not on the path in order";
+    if (i > 0) {
+      EXPECT_EQ(map.check_segment(w[i - 1], w[i]), "") << what << " waypoint segment " << i;
+    }
+  }
+  if (w.size() > 1) {
+    EXPECT_LE(plan.at("waypoint_cost_increase").get<double>(), s.waypoints.max_cost_increase + 1e-9)
+        << what;
+    EXPECT_LE(plan.at("waypoint_metrics").at("L").get<double>(), length + 1e-9) << what;
+  }
 }
 
 void check_invariants(const Scenario& s, const json& out) {
@@ -232,7 +285,10 @@ void check_invariants(const Scenario& s, const json& out) {
   }
   if (out.at("replans").empty()) {
     std::vector<std::string> diffs;
-    compare(out.at("initial"), out.at("executed"), "initial vs executed", diffs);
+    compare(out.at("initial").at("path"), out.at("executed").at("path"), "initial vs executed",
+            diffs);
+    compare(out.at("initial").at("metrics"), out.at("executed").at("metrics"),
+            "initial vs executed", diffs);
     EXPECT_TRUE(diffs.empty()) << diffs.front();
   }
 }

@@ -24,9 +24,7 @@ json path_json(const std::vector<Cell>& path, int dim) {
   return a;
 }
 
-json metrics_json(const PlanRecord& p) {
-  if (!p.has_metrics) return nullptr;
-  const PathMetrics& m = p.metrics;
+json metrics_json(const PathMetrics& m) {
   json o = json::object();
   o["L"] = number(m.L);
   o["num"] = number(m.num);
@@ -39,8 +37,33 @@ json metrics_json(const PlanRecord& p) {
   return o;
 }
 
+json metrics_json(const PlanRecord& p) {
+  if (!p.has_metrics) return nullptr;
+  return metrics_json(p.metrics);
+}
+
+// "waypoints", "waypoint_metrics" and "waypoint_cost_increase" (relative to
+// the cell path flown the same way) of a plan, into o.
+void waypoints_json(json& o, const PlanRecord& p, int dim) {
+  o["waypoints"] = path_json(p.waypoints, dim);
+  if (!p.has_waypoint_metrics) {
+    o["waypoint_metrics"] = nullptr;
+    o["waypoint_cost_increase"] = nullptr;
+    return;
+  }
+  o["waypoint_metrics"] = metrics_json(p.waypoint_metrics);
+  const double ref = p.cells_flown_cost;
+  o["waypoint_cost_increase"] = number(ref > 0.0 ? p.waypoint_metrics.cost / ref - 1.0 : 0.0);
+}
+
 json plan_json(const PlanRecord& p, int dim) {
-  return json{{"path", path_json(p.path, dim)}, {"metrics", metrics_json(p)}};
+  json o = json{{"path", path_json(p.path, dim)}, {"metrics", metrics_json(p)}};
+  waypoints_json(o, p, dim);
+  return o;
+}
+
+json box_json(const Box& b, int dim) {
+  return json::array({path_json({b.lo}, dim)[0], path_json({b.hi}, dim)[0]});
 }
 
 std::string fmt(double v) {
@@ -59,7 +82,8 @@ json run_json(const RunResult& r) {
   o["status"] = run_status_name(r.status);
   if (r.status != RunStatus::kOk) o["error"] = r.error;
   o["initial"] = plan_json(r.initial, r.dim);
-  o["executed"] = plan_json(r.executed, r.dim);
+  o["executed"] =
+      json{{"path", path_json(r.executed.path, r.dim)}, {"metrics", metrics_json(r.executed)}};
   json reps = json::array();
   for (const ReplanRecord& rp : r.replans) {
     json e = json::object();
@@ -69,9 +93,27 @@ json run_json(const RunResult& r) {
     e["micros"] = rp.micros;
     e["path"] = path_json(rp.plan.path, r.dim);
     e["metrics"] = metrics_json(rp.plan);
+    waypoints_json(e, rp.plan, r.dim);
+    if (rp.discovered >= 0) e["discovered"] = rp.discovered;
+    if (!rp.placed.empty()) {
+      json placed = json::array();
+      for (const Box& b : rp.placed) placed.push_back(box_json(b, r.dim));
+      e["placed"] = placed;
+    }
     reps.push_back(e);
   }
   o["replans"] = reps;
+  if (r.mission) {
+    const MissionTotals& t = r.totals;
+    json m = json::object();
+    m["replans"] = t.replans;
+    m["expansions"] = t.expansions;
+    m["micros"] = t.micros;
+    m["baseline_expansions"] = t.baseline_expansions;
+    m["baseline_micros"] = t.baseline_micros;
+    m["discovered"] = t.discovered;
+    o["mission"] = m;
+  }
   return o;
 }
 
@@ -141,6 +183,34 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
         << (r.status == RunStatus::kOk ? "the goal came first" : "the run stopped first") << "):";
     for (const std::size_t i : r.unapplied_events) {
       out << " " << s.events[i].field << " (after_moves " << s.events[i].after_moves << ")";
+    }
+    out << "\n";
+  }
+  if (!r.initial.waypoints.empty()) {
+    out << "\nwaypoints " << r.initial.waypoints.size() << " for " << r.initial.path.size()
+        << " cells (initial plan)";
+    if (r.initial.has_waypoint_metrics) {
+      out << ", flown L " << fmt(r.initial.waypoint_metrics.L) << ", cost "
+          << fmt(r.initial.waypoint_metrics.cost) << " vs " << fmt(r.initial.cells_flown_cost)
+          << " along the cells";
+    }
+    out << "\n";
+  }
+  if (r.mission) {
+    const MissionTotals& t = r.totals;
+    out << "mission   " << t.replans << " replans, " << t.discovered << " cells discovered, "
+        << t.expansions << " expansions, " << t.micros << " us\n";
+    out << "baseline  from scratch after every change: " << t.baseline_expansions << " expansions, "
+        << t.baseline_micros << " us";
+    if (t.micros > 0) {
+      out << " (" << fmt(static_cast<double>(t.baseline_micros) / static_cast<double>(t.micros))
+          << "x the time";
+      if (t.expansions > 0) {
+        out << ", "
+            << fmt(static_cast<double>(t.baseline_expansions) / static_cast<double>(t.expansions))
+            << "x the expansions";
+      }
+      out << ")";
     }
     out << "\n";
   }

@@ -1,7 +1,11 @@
 #include "run.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -10,6 +14,7 @@
 #include "auvplan/core/cost_model.h"
 #include "auvplan/core/grid_planner.h"
 #include "auvplan/core/status.h"
+#include "auvplan/core/waypoints.h"
 
 namespace auvplan::cli {
 
@@ -40,41 +45,59 @@ class Runner {
  public:
   using Planner = GridPlanner<kDim, CostModel<kDim>, kLattice>;
   using M = Moves<kDim>;
+  using Clock = std::chrono::steady_clock;
 
-  explicit Runner(const Scenario& s) : s_(s) {}
+  explicit Runner(const Scenario& s) : s_(s), sensing_(s.sensor.enabled) {}
 
   /// One attempt with `cfg`; false when a capacity ran out (the caller may
   /// retry with more room), r then holds the failure.
   bool attempt(const PlannerConfig& cfg, RunResult& r) {
     r = RunResult{};
     r.dim = kDim;
+    r.mission = sensing_;
     r.planner = kLattice ? "lattice (cell x heading, exact with steering)"
                          : (s_.params.k > 0.0 ? "plain (greedy steering extraction)" : "plain");
     const std::size_t bytes = Planner::bytes_required(cfg, s_.params);
-    r.arena_bytes = bytes;
-    if (bytes > kMaxArenaBytes) {
+    r.arena_bytes = bytes * (sensing_ ? 2U : 1U);
+    if (r.arena_bytes > kMaxArenaBytes) {
       fail(r, RunStatus::kCapacityExceeded,
-           "the planner needs " + std::to_string(bytes >> 20U) +
+           "the planner needs " + std::to_string(r.arena_bytes >> 20U) +
                " MiB, more than the CLI's limit of " + std::to_string(kMaxArenaBytes >> 20U) +
                " MiB");
       return true;  // more room cannot help
     }
-    memory_.assign(bytes, 0);
-    Arena arena(memory_.data(), memory_.size());
-    planner_ = std::make_unique<Planner>();
-    Planner& p = *planner_;
-    if (!core_ok(r, p.init(arena, cfg, s_.params), "init"))
-      return r.status != RunStatus::kCapacityExceeded;
+    // the planner, and for sensor missions the from-scratch baseline
+    const int planners = sensing_ ? 2 : 1;
+    for (int k = 0; k < planners; ++k) {
+      memory_[k].assign(bytes, 0);
+      Arena arena(memory_[k].data(), memory_[k].size());
+      planners_[k] = std::make_unique<Planner>();
+      if (!core_ok(r, planners_[k]->init(arena, cfg, s_.params), "init"))
+        return r.status != RunStatus::kCapacityExceeded;
+    }
+    planner_ = planners_[0].get();
+    baseline_ = sensing_ ? planners_[1].get() : nullptr;
+    const std::size_t cells = static_cast<std::size_t>(s_.dims.width) *
+                              static_cast<std::size_t>(s_.dims.height) *
+                              static_cast<std::size_t>(s_.dims.depth);
+    truth_.assign(cells, 0);
+    known_.assign(cells, 0);
 
+    // the planners know the static map unless the sensor has no prior
+    const bool tell_static = !sensing_ || s_.sensor.prior_static;
     for (const Box& b : s_.obstacles) {
-      if (!core_ok(r, p.set_box(b.lo, b.hi, true), b.field)) return true;
+      paint(b, true);
+      if (tell_static && !tell_box(r, b, true)) return true;
     }
     if (s_.current.per_cell()) {
       for (std::int32_t z = 0; z < s_.dims.depth; ++z) {
         for (std::int32_t y = 0; y < s_.dims.height; ++y) {
           for (std::int32_t x = 0; x < s_.dims.width; ++x) {
             const Cell c{x, y, z};
-            if (!core_ok(r, p.set_current(c, s_.current.at(c)), "current")) return true;
+            for (Planner* p : {planner_, baseline_}) {
+              if (p != nullptr && !core_ok(r, p->set_current(c, s_.current.at(c)), "current"))
+                return true;
+            }
           }
         }
       }
@@ -82,13 +105,17 @@ class Runner {
     std::map<std::int64_t, std::vector<std::size_t>> pending;
     for (std::size_t i = 0; i < s_.events.size(); ++i) {
       if (s_.events[i].after_moves == 0) {
-        if (!apply(r, s_.events[i])) return true;
+        if (!apply(r, s_.events[i], tell_static, nullptr)) return true;
       } else {
         pending[s_.events[i].after_moves].push_back(i);
       }
     }
-    if (!core_ok(r, p.set_goal(s_.goal), "goal")) return true;
-    if (!core_ok(r, p.set_start(s_.start, Planner::kNoHeading), "start")) return true;
+    if (tell_static) known_ = truth_;
+    for (Planner* p : {planner_, baseline_}) {
+      if (p == nullptr) continue;
+      if (!core_ok(r, p->set_goal(s_.goal), "goal")) return true;
+      if (!core_ok(r, p->set_start(s_.start, Planner::kNoHeading), "start")) return true;
+    }
 
     // The executed path starts at the start cell, whatever happens next.
     Cell vehicle = s_.start;
@@ -96,13 +123,20 @@ class Runner {
     std::vector<std::uint32_t> route;  // storage indices of the path being followed
     r.executed.path.push_back(vehicle);
     r.executed.has_metrics = true;
-    if (p.cost().dangerous(p.grid().index(vehicle))) r.executed.metrics.num += 1.0;
 
+    if (sensing_) {
+      const std::int64_t learned = sense(r, vehicle, heading);
+      if (learned < 0) return true;
+      r.totals.discovered += static_cast<std::uint64_t>(learned);
+    }
     std::uint64_t expansions = 0;
     std::int64_t micros = 0;
-    const Status st = timed_plan(expansions, micros);
+    const Status st = timed_plan(*planner_, expansions, micros);
+    // after plan(): the distance field is current once the planner has run
+    if (planner_->cost().dangerous(planner_->grid().index(vehicle))) r.executed.metrics.num += 1.0;
     r.initial_expansions = expansions;
     r.initial_micros = micros;
+    account(r, expansions);
     if (st == Status::kOk) {
       r.initial = record(route, M::kCount);
     } else {
@@ -116,16 +150,24 @@ class Runner {
     while (vehicle != s_.goal) {
       // one move along the current route, its metrics on today's map
       const std::uint32_t pair[2] = {route[pos], route[pos + 1]};
-      const Cell next = p.grid().cell(pair[1]);
+      const Cell next = planner_->grid().cell(pair[1]);
+      if (truth_[local(next)] != 0U) {
+        // cannot happen: the cells next to the vehicle are always sensed
+        fail(r, RunStatus::kInvalidInput,
+             "internal error: the plan enters " + format_cell(next, kDim) +
+                 ", which the map blocks");
+        finish(r, pending);
+        return true;
+      }
       PathMetrics m;
-      (void)path_metrics(p.grid(), p.cost(), pair, 2, heading, m);
+      (void)path_metrics(planner_->grid(), planner_->cost(), pair, 2, heading, m);
       PathMetrics& e = r.executed.metrics;
       e.L += m.L;
       e.turn += m.turn;
       e.energy += m.energy;
       e.delta_sum += m.delta_sum;
       e.cost += m.cost;
-      if (p.cost().dangerous(pair[1])) e.num += 1.0;
+      if (planner_->cost().dangerous(pair[1])) e.num += 1.0;
       heading = M::index_of(next.x - vehicle.x, next.y - vehicle.y, next.z - vehicle.z);
       vehicle = next;
       ++pos;
@@ -133,24 +175,40 @@ class Runner {
       r.executed.path.push_back(vehicle);
       if (vehicle == s_.goal) break;
 
-      const auto due = pending.find(moves);
-      if (due == pending.end()) continue;
-      for (const std::size_t i : due->second) {
-        if (!apply(r, s_.events[i])) return true;
-      }
-      pending.erase(due);
-      if (p.grid().blocked(p.grid().index(vehicle))) {
-        fail(r, RunStatus::kNoPath,
-             "after " + std::to_string(moves) + " moves: an event blocks the vehicle's cell " +
-                 format_cell(vehicle, kDim));
-        finish(r, pending);
-        return true;
-      }
-      if (!core_ok(r, p.set_start(vehicle, heading), "start")) return true;
       ReplanRecord rp;
+      const auto due = pending.find(moves);
+      const bool events = due != pending.end();
+      if (events) {
+        for (const std::size_t i : due->second) {
+          if (!apply(r, s_.events[i], !sensing_, &rp.placed, &route, pos, vehicle)) return true;
+        }
+        pending.erase(due);
+        if (truth_[local(vehicle)] != 0U) {
+          fail(r, RunStatus::kNoPath,
+               "after " + std::to_string(moves) + " moves: an event blocks the vehicle's cell " +
+                   format_cell(vehicle, kDim));
+          finish(r, pending);
+          return true;
+        }
+      }
+      std::int64_t learned = 0;
+      if (sensing_) {
+        learned = sense(r, vehicle, heading);
+        if (learned < 0) return true;
+        r.totals.discovered += static_cast<std::uint64_t>(learned);
+        rp.discovered = learned;
+      }
+      // a sensor mission replans when it learned something; a scripted
+      // one when its events fired
+      if (sensing_ ? learned == 0 : !events) continue;
+      for (Planner* p : {planner_, baseline_}) {
+        if (p != nullptr && !core_ok(r, p->set_start(vehicle, heading), "start")) return true;
+      }
       rp.after_moves = moves;
       rp.at = vehicle;
-      const Status rs = timed_plan(rp.expansions, rp.micros);
+      const Status rs = timed_plan(*planner_, rp.expansions, rp.micros);
+      account(r, rp.expansions);
+      ++r.totals.replans;
       if (rs == Status::kOk) rp.plan = record(route, heading);
       r.replans.push_back(rp);
       if (rs != Status::kOk) {
@@ -169,17 +227,128 @@ class Runner {
   }
 
  private:
-  Status timed_plan(std::uint64_t& expansions, std::int64_t& micros) {
-    const std::uint64_t before = planner_->stats().search.expansions;
-    const auto t0 = std::chrono::steady_clock::now();
-    const Status st = planner_->plan();
-    const auto t1 = std::chrono::steady_clock::now();
-    micros = std::chrono::duration_cast<std::chrono::microseconds>(t1 - t0).count();
-    expansions = planner_->stats().search.expansions - before;
+  static std::int64_t micros_since(Clock::time_point t0) {
+    return std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - t0).count();
+  }
+
+  // CPU time of this thread (ns): the mission totals must not count the
+  // other processes of a shared machine.
+  static std::int64_t cpu_nanos() {
+    timespec ts{};
+    (void)clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+  }
+
+  Status timed_plan(Planner& p, std::uint64_t& expansions, std::int64_t& micros) {
+    const std::uint64_t before = p.stats().search.expansions;
+    const std::int64_t c0 = cpu_nanos();
+    const auto t0 = Clock::now();
+    const Status st = p.plan();
+    micros = micros_since(t0);
+    cpu_[&p == baseline_ ? 1 : 0] += cpu_nanos() - c0;
+    expansions = p.stats().search.expansions - before;
     return st;
   }
 
-  PlanRecord record(std::vector<std::uint32_t>& route, int incoming) const {
+  // Mission totals: the incremental plan just made, and the baseline
+  // planning the same situation from scratch (it was told the same changes).
+  void account(RunResult& r, std::uint64_t expansions) {
+    if (baseline_ == nullptr) return;
+    r.totals.expansions += expansions;
+    const std::int64_t c0 = cpu_nanos();
+    baseline_->restart();
+    cpu_[1] += cpu_nanos() - c0;
+    std::uint64_t be = 0;
+    std::int64_t bm = 0;
+    (void)timed_plan(*baseline_, be, bm);
+    r.totals.baseline_expansions += be;
+    r.totals.micros = cpu_[0] / 1000;
+    r.totals.baseline_micros = cpu_[1] / 1000;
+  }
+
+  std::size_t local(const Cell& c) const {
+    return static_cast<std::size_t>(c.x) +
+           static_cast<std::size_t>(s_.dims.width) *
+               (static_cast<std::size_t>(c.y) +
+                static_cast<std::size_t>(s_.dims.height) * static_cast<std::size_t>(c.z));
+  }
+
+  void paint(const Box& b, bool blocked) {
+    for (std::int32_t z = b.lo.z; z <= b.hi.z; ++z) {
+      for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y) {
+        for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x)
+          truth_[local(Cell{x, y, z})] = blocked ? 1U : 0U;
+      }
+    }
+  }
+
+  bool tell_box(RunResult& r, const Box& b, bool blocked) {
+    for (Planner* p : {planner_, baseline_}) {
+      if (p != nullptr && !core_ok(r, p->set_box(b.lo, b.hi, blocked), b.field)) return false;
+    }
+    return true;
+  }
+
+  // The vehicle at `v` (arrived with move `heading`) looks around: every
+  // cell within the range, inside the field of view and in line of sight
+  // (the segment between the centres crosses no blocked cell before it),
+  // plus its neighbours (always: contact), takes its true state. Returns the
+  // number of cells whose state changed for the planner, or -1 on failure.
+  std::int64_t sense(RunResult& r, const Cell& v, int heading) {
+    const double range = s_.sensor.range;
+    const auto ri = static_cast<std::int32_t>(std::floor(range));
+    const std::int32_t rz = kDim == 2 ? 0 : std::max(ri, 1);
+    const std::int32_t rr = std::max(ri, 1);
+    const bool all_round = heading == Planner::kNoHeading || s_.sensor.fov >= 360.0;
+    const double cos_half = std::cos(s_.sensor.fov * 0.5 * kPi / 180.0);
+    Vec3 dir = Vec3::Zero();
+    if (!all_round) {
+      const auto m = M::move(heading);
+      dir = Vec3(m.dx, m.dy, m.dz) / m.length;
+    }
+    std::int64_t learned = 0;
+    for (std::int32_t dz = -rz; dz <= rz; ++dz) {
+      for (std::int32_t dy = -rr; dy <= rr; ++dy) {
+        for (std::int32_t dx = -rr; dx <= rr; ++dx) {
+          const Cell q{v.x + dx, v.y + dy, v.z + dz};
+          if (!planner_->grid().in_bounds(q)) continue;
+          const std::size_t li = local(q);
+          if (truth_[li] == known_[li]) continue;  // nothing to learn here
+          const bool contact = std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(dz) <= 1;
+          if (!contact) {
+            const double d2 = static_cast<double>(dx * dx + dy * dy + dz * dz);
+            if (d2 > range * range) continue;
+            if (!all_round && Vec3(dx, dy, dz).dot(dir) < cos_half * std::sqrt(d2)) continue;
+            if (!line_of_sight(v, q)) continue;
+          }
+          known_[li] = truth_[li];
+          changes_.push_back(q);
+          ++learned;
+        }
+      }
+    }
+    // tell both planners, each timed (part of their planning work)
+    for (int k = 0; k < 2; ++k) {
+      Planner* p = k == 0 ? planner_ : baseline_;
+      const std::int64_t c0 = cpu_nanos();
+      for (const Cell& q : changes_) {
+        if (!core_ok(r, p->set_blocked(q, truth_[local(q)] != 0U), "sensor")) return -1;
+      }
+      cpu_[k] += cpu_nanos() - c0;
+    }
+    changes_.clear();
+    return learned;
+  }
+
+  // No blocked cell (of the truth) crossed strictly between a and b.
+  bool line_of_sight(const Cell& a, const Cell& b) const {
+    return waypoint_detail::walk(
+        a, b,
+        [&](const Cell& c, double, double) { return c == a || c == b || truth_[local(c)] == 0U; },
+        [](const Cell&) { return true; });
+  }
+
+  PlanRecord record(std::vector<std::uint32_t>& route, int incoming) {
     const Planner& p = *planner_;
     PlanRecord out;
     route.clear();
@@ -188,18 +357,113 @@ class Runner {
       out.path.push_back(c);
       route.push_back(p.grid().index(c));
     }
+    const auto n = static_cast<std::uint32_t>(route.size());
     out.has_metrics =
-        path_metrics(p.grid(), p.cost(), route.data(), static_cast<std::uint32_t>(route.size()),
-                     incoming, out.metrics) == Status::kOk;
+        path_metrics(p.grid(), p.cost(), route.data(), n, incoming, out.metrics) == Status::kOk;
+    scratch_.resize(n);
+    keep_.resize(n);
+    std::uint32_t count = 0;
+    if (prune_waypoints(p.grid(), p.cost(), route.data(), n, incoming,
+                        s_.waypoints.max_cost_increase, scratch_.data(), keep_.data(), n,
+                        count) == Status::kOk) {
+      std::vector<std::uint32_t> wp(count);
+      for (std::uint32_t k = 0; k < count; ++k) {
+        wp[k] = route[keep_[k]];
+        out.waypoints.push_back(out.path[keep_[k]]);
+      }
+      PathMetrics cells;
+      out.has_waypoint_metrics =
+          flown_metrics(p.grid(), p.cost(), wp.data(), count, incoming, out.waypoint_metrics) ==
+              Status::kOk &&
+          flown_metrics(p.grid(), p.cost(), route.data(), n, incoming, cells) == Status::kOk;
+      out.cells_flown_cost = cells.cost;
+    }
     return out;
   }
 
-  bool apply(RunResult& r, const Event& e) {
+  // The changes of event e: to the truth, and to the planners when `tell`.
+  // on_path boxes are placed on `route` (from position pos, the vehicle at
+  // `vehicle`) and listed in `placed`.
+  bool apply(RunResult& r, const Event& e, bool tell, std::vector<Box>* placed,
+             const std::vector<std::uint32_t>* route = nullptr, std::size_t pos = 0,
+             const Cell& vehicle = Cell{}) {
     for (const Box& b : e.add) {
-      if (!core_ok(r, planner_->set_box(b.lo, b.hi, true), b.field)) return false;
+      paint(b, true);
+      if (tell && !tell_box(r, b, true)) return false;
+    }
+    if (route != nullptr) {
+      for (const OnPath& o : e.add_on_path) {
+        Box b;
+        if (!place(o, *route, pos, vehicle, b)) continue;
+        paint(b, true);
+        if (tell && !tell_box(r, b, true)) return false;
+        if (placed != nullptr) placed->push_back(b);
+      }
     }
     for (const Box& b : e.clear) {
-      if (!core_ok(r, planner_->set_box(b.lo, b.hi, false), b.field)) return false;
+      paint(b, false);
+      if (tell && !tell_box(r, b, false)) return false;
+    }
+    return true;
+  }
+
+  // The box of `o` centred on the route cell o.ahead moves ahead (the last
+  // one if the route is shorter), clipped to the grid, then shrunk so that
+  // it covers neither the vehicle nor the goal. false: nothing is left.
+  bool place(const OnPath& o, const std::vector<std::uint32_t>& route, std::size_t pos,
+             const Cell& vehicle, Box& out) const {
+    const std::size_t at = std::min(route.size() - 1U, pos + static_cast<std::size_t>(o.ahead));
+    const Cell c = planner_->grid().cell(route[at]);
+    std::int32_t lo[3] = {c.x, c.y, c.z};
+    std::int32_t hi[3] = {c.x, c.y, c.z};
+    const std::int32_t size[3] = {o.size.x, o.size.y, kDim == 2 ? 1 : o.size.z};
+    const std::int32_t lim[3] = {s_.dims.width, s_.dims.height, s_.dims.depth};
+    for (int i = 0; i < 3; ++i) {
+      lo[i] -= (size[i] - 1) / 2;
+      hi[i] = lo[i] + size[i] - 1;
+      lo[i] = std::max(lo[i], 0);
+      hi[i] = std::min(hi[i], lim[i] - 1);
+    }
+    for (const Cell& keep_out : {vehicle, s_.goal}) {
+      if (!exclude(lo, hi, keep_out)) return false;
+    }
+    out = Box{Cell{lo[0], lo[1], lo[2]}, Cell{hi[0], hi[1], hi[2]}, o.field};
+    return true;
+  }
+
+  // Shrinks [lo, hi] along one axis so that it no longer holds `p`, keeping
+  // as many cells as possible (ties: the lower axis, then the low side).
+  static bool exclude(std::int32_t* lo, std::int32_t* hi, const Cell& p) {
+    const std::int32_t v[3] = {p.x, p.y, p.z};
+    for (int i = 0; i < 3; ++i) {
+      if (v[i] < lo[i] || v[i] > hi[i]) return true;
+    }
+    std::int64_t best = 0;
+    int best_axis = -1;
+    bool best_low = false;
+    for (int i = 0; i < 3; ++i) {
+      std::int64_t other = 1;
+      for (int j = 0; j < 3; ++j) {
+        if (j != i) other *= hi[j] - lo[j] + 1;
+      }
+      const std::int64_t low_part = static_cast<std::int64_t>(v[i] - lo[i]) * other;
+      const std::int64_t high_part = static_cast<std::int64_t>(hi[i] - v[i]) * other;
+      if (low_part > best) {
+        best = low_part;
+        best_axis = i;
+        best_low = true;
+      }
+      if (high_part > best) {
+        best = high_part;
+        best_axis = i;
+        best_low = false;
+      }
+    }
+    if (best_axis < 0) return false;
+    if (best_low) {
+      hi[best_axis] = v[best_axis] - 1;
+    } else {
+      lo[best_axis] = v[best_axis] + 1;
     }
     return true;
   }
@@ -254,8 +518,17 @@ class Runner {
   }
 
   const Scenario& s_;
-  std::vector<std::uint8_t> memory_;
-  std::unique_ptr<Planner> planner_;
+  const bool sensing_;
+  std::vector<std::uint8_t> memory_[2];
+  std::unique_ptr<Planner> planners_[2];
+  Planner* planner_ = nullptr;
+  Planner* baseline_ = nullptr;
+  std::vector<std::uint8_t> truth_;  ///< the scenario's map now (local index)
+  std::vector<std::uint8_t> known_;  ///< what the planners were told
+  std::vector<Cell> changes_;        ///< cells learned by the current scan
+  std::int64_t cpu_[2] = {0, 0};     ///< planning CPU ns: incremental, baseline
+  std::vector<double> scratch_;
+  std::vector<std::uint32_t> keep_;
 };
 
 template <int kDim, bool kLattice>

@@ -23,6 +23,12 @@ struct PlanRecord {
   std::vector<Cell> path;  ///< empty when the plan failed
   bool has_metrics = false;
   PathMetrics metrics{};
+  /// Line-of-sight waypoints of `path` (core/waypoints.h), first and last
+  /// cell included; empty when the plan failed.
+  std::vector<Cell> waypoints;
+  bool has_waypoint_metrics = false;
+  PathMetrics waypoint_metrics{};  ///< flown along the waypoint segments
+  double cells_flown_cost = 0.0;   ///< the cell path flown the same way
 };
 
 struct ReplanRecord {
@@ -31,6 +37,21 @@ struct ReplanRecord {
   std::uint64_t expansions = 0;
   std::int64_t micros = 0;
   PlanRecord plan;
+  std::int64_t discovered = -1;  ///< sensor missions: cells learned at this move
+  std::vector<Box> placed;       ///< on_path boxes placed at this move (after clipping)
+};
+
+/// Sensor missions (DESIGN section 9): totals over the initial plan and
+/// every replan, and the same mission planned from scratch after every
+/// change (the repeated-search baseline). micros include telling the
+/// planner the changes.
+struct MissionTotals {
+  std::uint64_t replans = 0;
+  std::uint64_t expansions = 0;
+  std::int64_t micros = 0;
+  std::uint64_t baseline_expansions = 0;
+  std::int64_t baseline_micros = 0;
+  std::uint64_t discovered = 0;  ///< cells whose state the vehicle learned
 };
 
 struct RunResult {
@@ -46,6 +67,8 @@ struct RunResult {
   std::vector<std::size_t> unapplied_events;  ///< indices into Scenario::events
   bool capacity_retried = false;              ///< the default capacities were too small
   std::size_t arena_bytes = 0;
+  bool mission = false;  ///< the scenario has a sensor
+  MissionTotals totals{};
 };
 
 /// The CLI refuses planner memory beyond this (exit 4, capacity_exceeded).

@@ -94,6 +94,7 @@ std::string describe(const YAML::Node& n) {
 }
 
 using Coord = std::int64_t;
+constexpr double kMaxSensorRange = 64.0;  // scan cost per move is O(R^(dim + 1))
 struct CellIn {
   Coord v[3] = {0, 0, 0};
 };
@@ -110,7 +111,7 @@ class Loader {
     if (!root.IsMap()) fail("(top level)", "expected a mapping of sections, got " + describe(root));
     keys(root, "",
          {"name", "description", "grid", "start", "goal", "obstacles", "cost", "vehicle", "current",
-          "events"});
+          "events", "sensor", "waypoints"});
     if (root["name"]) s.name = string(root["name"], "name");
     if (root["description"]) (void)string(root["description"], "description");
 
@@ -141,6 +142,15 @@ class Loader {
     if (present(root["current"])) load_current(root["current"], s);
     check_current(s);
     if (present(root["events"])) load_events(root["events"], s);
+    if (present(root["sensor"])) load_sensor(root["sensor"], s);
+    if (present(root["waypoints"])) {
+      const YAML::Node w = mapping(root["waypoints"], "waypoints");
+      keys(w, "waypoints", {"max_cost_increase"});
+      if (present(w["max_cost_increase"])) {
+        s.waypoints.max_cost_increase =
+            non_negative(w["max_cost_increase"], "waypoints.max_cost_increase");
+      }
+    }
 
     // Backstop: the core must accept what we accept.
     if (const char* bad = invalid_cost_field(s.params)) {
@@ -681,12 +691,76 @@ class Loader {
         if (!present(e[which])) continue;
         const std::string lf = f + "." + which;
         const YAML::Node items = sequence(e[which], lf);
+        const bool add = std::string(which) == "add";
         for (std::size_t j = 0; j < items.size(); ++j) {
-          obstacle(items[j], lf + "[" + std::to_string(j) + "]", false,
-                   std::string(which) == "add" ? ev.add : ev.clear);
+          const std::string itf = lf + "[" + std::to_string(j) + "]";
+          if (add && items[j].IsMap() && items[j]["on_path"]) {
+            keys(items[j], itf, {"box", "cell", "on_path"});
+            if (items[j].size() != 1) fail(itf, "give exactly one of box, cell, on_path");
+            ev.add_on_path.push_back(on_path(items[j]["on_path"], itf + ".on_path", ev));
+            continue;
+          }
+          obstacle(items[j], itf, false, add ? ev.add : ev.clear);
         }
       }
       s.events.push_back(std::move(ev));
+    }
+  }
+
+  OnPath on_path(const YAML::Node& n, const std::string& f, const Event& ev) const {
+    mapping(n, f);
+    keys(n, f, {"ahead", "size"});
+    OnPath o;
+    o.field = f;
+    o.ahead = integer(required(n, f, "ahead"), f + ".ahead");
+    if (o.ahead < 1) fail(f + ".ahead", std::to_string(o.ahead) + " is not positive");
+    if (ev.after_moves == 0) {
+      fail(f, "needs a path to place the box on: after_moves must be at least 1");
+    }
+    const YAML::Node size = sequence(required(n, f, "size"), f + ".size");
+    if (size.size() != static_cast<std::size_t>(dim_)) {
+      fail(f + ".size", std::string("expected ") + (dim_ == 2 ? "[sx, sy]" : "[sx, sy, sz]") +
+                            " for a " + std::to_string(dim_) + "D grid, got " +
+                            std::to_string(size.size()) + " entries");
+    }
+    const Coord lim[3] = {dims_.width, dims_.height, dims_.depth};
+    std::int32_t v[3] = {1, 1, 1};
+    for (int i = 0; i < dim_; ++i) {
+      const std::string sf = f + ".size[" + std::to_string(i) + "]";
+      const Coord c = integer(size[static_cast<std::size_t>(i)], sf);
+      if (c < 1) fail(sf, std::to_string(c) + " is not positive");
+      if (c > lim[i])
+        fail(sf, std::to_string(c) + " is larger than the grid " + format_dims(dims_, dim_));
+      v[i] = static_cast<std::int32_t>(c);
+    }
+    o.size = Cell{v[0], v[1], v[2]};
+    return o;
+  }
+
+  void load_sensor(const YAML::Node& n, Scenario& s) const {
+    const std::string f = "sensor";
+    mapping(n, f);
+    keys(n, f, {"range", "fov", "prior"});
+    SensorSpec& k = s.sensor;
+    k.enabled = true;
+    k.range = positive(required(n, f, "range"), f + ".range");
+    if (k.range > kMaxSensorRange) {
+      fail(f + ".range", num(k.range) + " exceeds the simulated sensor's limit of " +
+                             num(kMaxSensorRange) + " cells");
+    }
+    if (present(n["fov"])) {
+      k.fov = positive(n["fov"], f + ".fov");
+      if (k.fov > 360.0) fail(f + ".fov", num(k.fov) + " degrees is more than all round (360)");
+    }
+    if (present(n["prior"])) {
+      const std::string p = string(n["prior"], f + ".prior");
+      if (p == "none") {
+        k.prior_static = false;
+      } else if (p == "static") {
+        k.prior_static = true;
+      } else {
+        fail(f + ".prior", "unknown prior \"" + p + "\" (expected none or static)");
+      }
     }
   }
 

@@ -36,11 +36,36 @@ struct Box {
   std::string field;
 };
 
+/// `on_path: {ahead: N, size: [...]}` in an event's add: a box of `size`
+/// cells centred on the path cell N moves ahead of the vehicle when the
+/// event fires, clipped so it covers neither the vehicle's cell nor the goal.
+struct OnPath {
+  std::int64_t ahead = 1;
+  Cell size{1, 1, 1};
+  std::string field;  ///< "events[i].add[j].on_path"
+};
+
 struct Event {
   std::int64_t after_moves = 0;
-  std::vector<Box> add;    ///< applied first
-  std::vector<Box> clear;  ///< then these
-  std::string field;       ///< "events[i]"
+  std::vector<Box> add;             ///< applied first
+  std::vector<OnPath> add_on_path;  ///< then these (placed on the path at the time)
+  std::vector<Box> clear;           ///< then these
+  std::string field;                ///< "events[i]"
+};
+
+/// `sensor: {range: R, fov: DEG, prior: none | static}` (DESIGN section 9):
+/// the map is the truth and the vehicle learns it as it moves.
+struct SensorSpec {
+  bool enabled = false;
+  double range = 0.0;         ///< cells, Euclidean between centres
+  double fov = 360.0;         ///< full angle in degrees around the heading
+  bool prior_static = false;  ///< the static obstacles are known up front
+};
+
+/// `waypoints: {max_cost_increase: X}`: the flown waypoint path may cost at
+/// most (1 + X) times the cell path flown the same way.
+struct WaypointSpec {
+  double max_cost_increase = 0.05;
 };
 
 struct CurrentSpec {
@@ -79,6 +104,8 @@ struct Scenario {
   CostParams params{};         ///< per_cell_current set when current is analytic
   CurrentSpec current{};
   std::vector<Event> events;  ///< file order
+  SensorSpec sensor{};
+  WaypointSpec waypoints{};
 };
 
 /// Reads and validates `path`. Throws ScenarioError for every problem
