@@ -35,11 +35,13 @@ MAP3D = {
     ],
 }
 
-# Boxes that appear on the initial path while the vehicle is under way
-# (placed by inspecting the initial plan of map3d_dynamic.yaml).
+# Boxes that appear on the vehicle's path while it is under way: placed
+# relative to the path it follows at the time (`on_path`, centred on the path
+# cell `ahead` moves ahead, never covering the vehicle or the goal), so that
+# every parameter setting meets them and replans, whatever its route.
 MAP3D_EVENTS = [
-    {"after_moves": 3, "add": [[[0, 6, 0], [3, 8, 3]]]},
-    {"after_moves": 8, "add": [[[5, 9, 7], [7, 11, 9]]]},
+    {"after_moves": 3, "on_path": [{"ahead": 3, "size": [4, 3, 4]}]},
+    {"after_moves": 8, "on_path": [{"ahead": 3, "size": [3, 3, 3]}]},
 ]
 
 # A 20x20 2D map for the current experiments: a central block on the
@@ -107,8 +109,10 @@ def scenario_text(title, m, c, k, mode, model, a, current, events=()):
         lines.append("events:")
         for ev in events:
             lines.append("  - after_moves: %d" % ev["after_moves"])
-            lines.append("    add: [%s]" % ", ".join(
-                "{box: [%s, %s]}" % (fmt(lo), fmt(hi)) for lo, hi in ev["add"]))
+            items = ["{box: [%s, %s]}" % (fmt(lo), fmt(hi)) for lo, hi in ev.get("add", [])]
+            items += ["{on_path: {ahead: %d, size: %s}}" % (o["ahead"], fmt(o["size"]))
+                      for o in ev.get("on_path", [])]
+            lines.append("    add: [%s]" % ", ".join(items))
     return "\n".join(lines) + "\n"
 
 

@@ -16,6 +16,6 @@ vehicle: {speed: 1.0}
 current: {uniform: [0.0, 0.0, 0.0]}
 events:
   - after_moves: 3
-    add: [{box: [[0, 6, 0], [3, 8, 3]]}]
+    add: [{on_path: {ahead: 3, size: [4, 3, 4]}}]
   - after_moves: 8
-    add: [{box: [[5, 9, 7], [7, 11, 9]]}]
+    add: [{on_path: {ahead: 3, size: [3, 3, 3]}}]
