@@ -19,3 +19,17 @@ set_tests_properties(tools_cli_golden tools_cli_errors PROPERTIES LABELS "tools"
 
 # issue 6: plot, export, current import, movingai, tune (tests/tools/tools6_test.cpp ...)
 include(tools6_tests.cmake)
+
+# Missions: sensor discovery, on_path pop-ups, waypoint targets (the scenario
+# library directly; the Moving AI maze from the shared data, skipped without).
+get_filename_component(AUVPLAN_MISSIONS_MOVINGAI_DIR
+  ${CMAKE_SOURCE_DIR}/../shared/data/movingai ABSOLUTE)
+add_executable(tools_missions_test missions_test.cpp)
+target_link_libraries(tools_missions_test PRIVATE auvplan_scenario auvplan_port_linux
+  GTest::gtest_main)
+target_compile_definitions(tools_missions_test PRIVATE
+  AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MISSIONS_MOVINGAI_DIR}")
+auvplan_warnings(tools_missions_test)
+add_test(NAME tools_missions COMMAND tools_missions_test)
+set_tests_properties(tools_missions PROPERTIES LABELS "tools" TIMEOUT 600)
