@@ -43,8 +43,9 @@ struct ReplanRecord {
 
 /// Sensor missions (DESIGN section 9): totals over the initial plan and
 /// every replan, and the same mission planned from scratch after every
-/// change (the repeated-search baseline). micros include telling the
-/// planner the changes.
+/// change (the repeated-search baseline). micros: CPU time of the thread
+/// spent telling each planner the learned cells and planning (the baseline:
+/// restart() and plan()), so other processes do not count.
 struct MissionTotals {
   std::uint64_t replans = 0;
   std::uint64_t expansions = 0;
