@@ -21,6 +21,7 @@
 
 #include "../core/segment_reference.h"
 #include "../core/test_rng.h"
+#include "output.h"
 #include "run.h"
 #include "scenario.h"
 
@@ -513,6 +514,42 @@ TEST(Missions, WaypointsOnTheMovingAiMaze) {
       static_cast<double>(total_cells) / static_cast<double>(total_wps), 100.0 * worst);
   EXPECT_GT(cases, all ? 8000 : 1000);
   EXPECT_GE(total_cells, 5 * total_wps);
+}
+
+// The JSON of a sensor mission: waypoints beside every path, discovered
+// per replan, the mission totals last.
+TEST(Missions, JsonShape) {
+  const Scenario s = load_scenario_text(
+      "grid: {size: [20, 12]}\nstart: [0, 0]\ngoal: [19, 11]\n"
+      "obstacles: [{box: [[5, 0], [6, 9]]}, {box: [[12, 2], [13, 11]]}]\n"
+      "sensor: {range: 4}\n",
+      "shape.yaml");
+  const RunResult r = run_scenario(s);
+  ASSERT_EQ(r.status, RunStatus::kOk) << r.error;
+  const nlohmann::ordered_json j = run_json(r);
+  ASSERT_TRUE(j.contains("mission"));
+  const auto& m = j.at("mission");
+  for (const char* k : {"replans", "expansions", "micros", "baseline_expansions", "baseline_micros",
+                        "discovered"}) {
+    EXPECT_TRUE(m.contains(k)) << k;
+  }
+  EXPECT_EQ(m.at("replans").get<std::size_t>(), j.at("replans").size());
+  EXPECT_GT(m.at("replans").get<int>(), 0);
+  EXPECT_GT(m.at("baseline_expansions").get<std::uint64_t>(),
+            m.at("expansions").get<std::uint64_t>());
+  EXPECT_EQ(j.begin().key(), "status");
+  EXPECT_EQ((--j.end()).key(), "mission");
+  for (const auto& p : j.at("replans")) {
+    EXPECT_TRUE(p.contains("discovered"));
+    EXPECT_FALSE(p.at("waypoints").empty());
+    EXPECT_TRUE(p.at("waypoint_metrics").is_object());
+    EXPECT_LE(p.at("waypoints").size(), p.at("path").size());
+  }
+  EXPECT_LE(j.at("initial").at("waypoints").size(), 4U) << "two walls: few bends";
+  // a scenario without a sensor has no mission object
+  const Scenario plain =
+      load_scenario_text("grid: {size: [20, 12]}\nstart: [0, 0]\ngoal: [19, 11]\n", "plain.yaml");
+  EXPECT_FALSE(run_json(run_scenario(plain)).contains("mission"));
 }
 
 // The new fields' input errors: FILE: FIELD: REASON.
