@@ -51,7 +51,10 @@ struct World {
   double r_min = 0.0;
 
   std::size_t at(const Cell& c) const {
-    return static_cast<std::size_t>(c.x + dims.width * (c.y + dims.height * c.z));
+    const auto w = static_cast<std::size_t>(dims.width);
+    const auto h = static_cast<std::size_t>(dims.height);
+    return static_cast<std::size_t>(c.x) +
+           w * (static_cast<std::size_t>(c.y) + h * static_cast<std::size_t>(c.z));
   }
   bool inside(const Cell& c) const {
     return c.x >= 0 && c.y >= 0 && c.z >= 0 && c.x < dims.width && c.y < dims.height &&
