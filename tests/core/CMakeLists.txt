@@ -80,3 +80,6 @@ set_tests_properties(core.movingai.maze PROPERTIES LABELS "core;heavy")
 # (core_test has AUVPLAN_MOVINGAI_DEFAULT_DIR.)
 auvplan_core_test(core_replan_maze_test replan_maze_test.cpp)
 add_subdirectory(cost)
+
+# Line-of-sight waypoints against a brute-force segment/cell reference.
+auvplan_core_test(core_waypoints_test waypoints_test.cpp)

@@ -43,3 +43,12 @@ foreach(suite Movingai Export Plot CurrentImport CurrentImportHostile CurrentFil
 endforeach()
 auvplan_gtest_filter(_netcdf_check netcdf_header_check_test.cpp)
 auvplan_tools_test(tools_netcdfcheck "${_netcdf_check}" 120)
+
+# Missions: sensor discovery, on_path pop-ups, waypoint targets (the scenario
+# library directly; the Moving AI maze from the shared data, skipped without).
+get_filename_component(AUVPLAN_MISSIONS_MOVINGAI_DIR
+  ${CMAKE_SOURCE_DIR}/../shared/data/movingai ABSOLUTE)
+target_sources(tools_test PRIVATE missions_test.cpp)
+target_compile_definitions(tools_test PRIVATE
+  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MISSIONS_MOVINGAI_DIR}")
+auvplan_tools_test(tools_missions "Missions.*" 600)
