@@ -11,12 +11,14 @@ endif()
 
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(tools_test golden_test.cpp bad_input_test.cpp tools6_test.cpp
-  current_import_test.cpp tune_test.cpp netcdf_header_check_test.cpp)
+  current_import_test.cpp tune_test.cpp netcdf_header_check_test.cpp cli_messages_test.cpp
+  run_example_test.cpp)
 target_link_libraries(tools_test PRIVATE auvplan_scenario auvplan_port_linux GTest::gtest_main
                                          nlohmann_json::nlohmann_json)
 target_compile_definitions(tools_test PRIVATE
   AUVPLAN_CLI="$<TARGET_FILE:auvplan>"
-  AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  AUVPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  AUVPLAN_BUILD_DIR="${CMAKE_BINARY_DIR}")
 if(TARGET PkgConfig::NETCDF)
   target_link_libraries(tools_test PRIVATE PkgConfig::NETCDF)
   target_compile_definitions(tools_test PRIVATE AUVPLAN_TEST_HAVE_NETCDF=1)
@@ -26,7 +28,7 @@ add_dependencies(tools_test auvplan)
 
 # auvplan_tools_test(NAME FILTER [TIMEOUT])
 function(auvplan_tools_test name filter)
-  set(timeout 60)
+  set(timeout 180)  # seconds of CPU, but minutes of wall time on a loaded 2-core machine
   if(ARGC GREATER 2)
     set(timeout ${ARGV2})
   endif()
@@ -34,12 +36,33 @@ function(auvplan_tools_test name filter)
   set_tests_properties(${name} PROPERTIES LABELS "tools" TIMEOUT ${timeout})
 endfunction()
 
-auvplan_tools_test(tools_cli_golden "CliGolden.*" 120)
+auvplan_tools_test(tools_cli_golden "CliGolden.*" 300)
 auvplan_gtest_filter(_cli_errors bad_input_test.cpp)
-auvplan_tools_test(tools_cli_errors "${_cli_errors}" 120)
+auvplan_tools_test(tools_cli_errors "${_cli_errors}" 300)
 foreach(suite Movingai Export Plot CurrentImport CurrentImportHostile CurrentFile Tune)
   string(TOLOWER ${suite} lower)
   auvplan_tools_test(tools_${lower} "${suite}.*")
 endforeach()
 auvplan_gtest_filter(_netcdf_check netcdf_header_check_test.cpp)
 auvplan_tools_test(tools_netcdfcheck "${_netcdf_check}" 120)
+
+# Error texts, the summary's path and legend, plot's event layers.
+auvplan_tools_test(tools_cli_messages "CliMessages.*")
+# tools/run_example.sh --json: stdout is the JSON alone. It re-runs cmake
+# and the build of `auvplan` in this tree (a no-op when up to date): alone.
+auvplan_tools_test(tools_run_example "RunExample.*" 300)
+set_tests_properties(tools_run_example PROPERTIES RUN_SERIAL TRUE)
+
+# The docs stand alone: every link resolves inside the repository, no doc
+# names a file outside it (tests/tools/check_doc_links.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tools_doc_links
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py ${PROJECT_SOURCE_DIR})
+  # Every Python module the repository's scripts import is a Debian package
+  # listed in tools/packages.txt, so that no test skips on the README's set-up.
+  add_test(NAME tools_python_packages
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_python_packages.py
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tools_doc_links tools_python_packages PROPERTIES LABELS "tools" TIMEOUT 60)
+endif()

@@ -141,6 +141,19 @@ TEST(CurrentImport, Trilinear3dLayers) {
                "--depth-range", "0:20", "-o", out.string()});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("0 unknown"), std::string::npos) << o.out;
+  // The text names the speed as a speed (the JSON's max_speed), with its value.
+  const Outcome oj = run_cli(
+      {"current",       "import",      nc.string(), "--u",         "eastward_sea_water_velocity",
+       "--v",           "vo",          "--grid",    grid.string(), "--origin",
+       "10,20",         "--cell-size", "1500",      "--time",      "0",
+       "--depth-range", "0:20",        "-o",        out.string(),  "--json"});
+  ASSERT_EQ(oj.code, 0) << oj.err;
+  const std::string label = "max speed |(u, v, w)| ";
+  const std::size_t at = o.out.find(label);
+  ASSERT_NE(at, std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("max |w|"), std::string::npos) << o.out;
+  EXPECT_NEAR(std::stod(o.out.substr(at + label.size())),
+              json::parse(oj.out)["max_speed"].get<double>(), 1e-9);
   const Field f = read_field(out);
   ASSERT_EQ(f.d, 5);
   ASSERT_EQ(f.u.size(), 30U);

@@ -71,8 +71,8 @@ int export_command(const std::vector<std::string>& args) {
     if (o->empty()) continue;
     const std::string why = output_file_problem(*o);
     if (!why.empty()) {
-      std::cerr << "auvplan export: " << (o == &vtk ? "--vtk " : "--json-map ") << *o << ": "
-                << why << "\n";
+      std::cerr << "auvplan export: " << (o == &vtk ? "--vtk " : "--json-map ") << *o << ": " << why
+                << "\n";
       return 3;
     }
   }

@@ -23,7 +23,8 @@ std::string output_file_problem(const std::string& path,
       list += (list.empty() ? "" : " or ") + e;
     }
     if (!ok) {
-      return (ext.empty() ? std::string("no extension") : "extension " + ext + " is not supported") +
+      return (ext.empty() ? std::string("no extension")
+                          : "extension " + ext + " is not supported") +
              " (use " + list + ")";
     }
   }
@@ -41,8 +42,9 @@ std::string output_file_problem(const std::string& path,
 }
 
 std::string write_error(const std::string& name, int err) {
-  return name + ": " + (err != 0 ? std::string("cannot write (") + std::strerror(err) + ")"
-                                 : std::string("cannot write"));
+  return name + ": " +
+         (err != 0 ? std::string("cannot write (") + std::strerror(err) + ")"
+                   : std::string("cannot write"));
 }
 
 }  // namespace auvplan::cli
