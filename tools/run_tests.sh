@@ -32,6 +32,13 @@ logs_abs=$(cd "$logs" && pwd)  # sanitizer log_path: tests run in other director
 
 results=()
 failed=0
+t_start=$SECONDS
+# ccache where the machine keeps one (AUVPLAN_CCACHE=0: never): every stage's
+# compiler goes through it; a first run on a fresh machine only fills it.
+launcher=()
+if [ "${AUVPLAN_CCACHE:-1}" != 0 ] && command -v ccache >/dev/null 2>&1; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
 stage() {  # stage NAME COMMAND...: run, time and record one stage
   local name=$1; shift
   local t0=$SECONDS rc
@@ -50,7 +57,8 @@ stage() {  # stage NAME COMMAND...: run, time and record one stage
 
 configure_build() {  # configure_build DIR CMAKE_ARGS...
   local dir=$1; shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" && cmake --build "$dir" -j "$jobs"
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" &&
+    cmake --build "$dir" -j "$jobs"
 }
 
 run_ctest() {  # run_ctest DIR LOG CTEST_ARGS...: keeps the log for the summary
@@ -89,6 +97,7 @@ fuzz_flags="-g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover
 san_build_flags=(-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1)
 fuzz_build() {  # clang; only the libFuzzer binaries (and the libraries they need)
   CC=clang CXX=clang++ cmake -S . -B "$prefix-fuzz" -DCMAKE_BUILD_TYPE=Release -DAUVPLAN_FUZZ=ON \
+    "${launcher[@]}" \
     "-DCMAKE_CXX_FLAGS=$fuzz_flags" "-DCMAKE_C_FLAGS=$fuzz_flags" &&
     cmake --build "$prefix-fuzz" -j "$jobs" --target fuzzers
 }
@@ -124,17 +133,19 @@ asan_ctest() {
 }
 # TSan: the only code that starts threads is `auvplan tune` (a std::thread
 # pool, tools/cli/cmd_tune.cpp); core, node and port_linux have none. Only
-# the CLI and its tests are built; tools_tune runs the tuner on 2 threads.
+# the CLI is built under TSan; the host build's tools_tune (its test binary
+# only runs the CLI) drives it through AUVPLAN_TEST_CLI, on 2 threads.
 tsan_build() {
-  cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${san_build_flags[@]}" \
-    "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" &&
-    cmake --build "$prefix-tsan" -j "$jobs" --target auvplan tools_test
+  cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${san_build_flags[@]}" \
+    "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" -DAUVPLAN_BUILD_TESTS=OFF &&
+    cmake --build "$prefix-tsan" -j "$jobs" --target auvplan
 }
 tsan_ctest() {
   local reports=$logs_abs/tsan-reports rc
   rm -rf "$reports" && mkdir -p "$reports"
-  TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:log_path=$reports/tsan \
-    run_ctest "$prefix-tsan" "$logs/ctest-tsan.log" -L tools -R "^tools_tune$"
+  AUVPLAN_TEST_CLI=$(cd "$prefix-tsan" && pwd)/tools/cli/auvplan \
+    TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:log_path=$reports/tsan \
+    run_ctest "$prefix" "$logs/ctest-tsan.log" -L tools -R "^tools_tune$"
   rc=$?
   sanitizer_reports "$reports" || rc=1
   return "$rc"
@@ -158,7 +169,12 @@ for f in "$logs/ctest-host.log" "$logs/ctest-aarch64.log" "$logs/ctest-asan.log"
   [ -f "$f" ] || continue
   line=$(grep -E 'tests passed|No tests were found' "$f" | tail -n 1)
   printf '%-9s %s\n' "$(basename "$f" .log | sed 's/ctest-//'):" "${line:-no ctest summary (see $f)}"
+  # a skipped test is a test that did not run: name it
+  skipped=$(grep -E '^[[:space:]]*[0-9]+ - .*\((Skipped|Not Run|Disabled)\)' "$f" | sed 's/^[[:space:]]*/  skipped: /')
+  [ -z "$skipped" ] || printf '%s\n' "$skipped"
 done
+total=$((SECONDS - t_start))
+printf 'total wall time %dm%02ds (%d s, %s jobs)\n' $((total / 60)) $((total % 60)) "$total" "$jobs"
 if [ "$failed" -ne 0 ]; then
   echo "TEST SUITE FAILED"
   exit 1

@@ -46,6 +46,14 @@ inline std::filesystem::path scratch_dir() {
   return dir;
 }
 
+/// The binary under test: $AUVPLAN_TEST_CLI if set (the TSan stage of
+/// tools/run_tests.sh runs these tests against its instrumented build),
+/// else the one this test was built with.
+inline std::string cli_path() {
+  const char* env = std::getenv("AUVPLAN_TEST_CLI");
+  return env != nullptr && *env != '\0' ? std::string(env) : std::string(AUVPLAN_CLI);
+}
+
 /// Runs the CLI; with limit_kib > 0, under `ulimit -v limit_kib` (address
 /// space, so an allocation beyond it fails). Under AddressSanitizer, which
 /// reserves terabytes of address space, ASan's max_allocation_size_mb is
@@ -65,7 +73,7 @@ inline Outcome run_cli(const std::vector<std::string>& args, long limit_kib = 0)
     cmd = "ulimit -v " + std::to_string(limit_kib) + " && exec ";
 #endif
   }
-  cmd += quote(AUVPLAN_CLI);
+  cmd += quote(cli_path());
   for (const std::string& a : args) cmd += " " + quote(a);
   cmd += " >" + quote(out.string()) + " 2>" + quote(err.string());
   const int status = std::system(cmd.c_str());
