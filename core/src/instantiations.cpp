@@ -1,6 +1,7 @@
 // Explicit instantiations of the common planners, so that the static library
 // holds their code (for the symbol check and the embedded size report) and
-// users of the defaults do not recompile them.
+// users of the defaults do not recompile them (grid_planner.h declares them
+// extern).
 #include "auvplan/core/cost_model.h"
 #include "auvplan/core/grid_planner.h"
 

@@ -244,3 +244,22 @@ class CostModel {
 };
 
 }  // namespace auvplan
+
+// The planners over this cost model that libauvplan_core ships
+// (core/src/instantiations.cpp): users link them instead of compiling them
+// again in every file (tools/cli/run.cpp: object code 153 -> 105 KB;
+// node/src/planner_node.cpp: 119 -> 88 KB). Declared here, where every user
+// of CostModel looks, rather than in grid_planner.h, which would then pull
+// in Eigen for the plain planners' users (+1.8 s per file). A file built
+// with Eigen's malloc check (EIGEN_RUNTIME_NO_MALLOC, the allocation tests)
+// instantiates its own, so that the check covers the planner code.
+#include "auvplan/core/grid_planner.h"
+
+namespace auvplan {
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+extern template class GridPlanner<2, CostModel<2>, false>;
+extern template class GridPlanner<3, CostModel<3>, false>;
+extern template class GridPlanner<2, CostModel<2>, true>;
+extern template class GridPlanner<3, CostModel<3>, true>;
+#endif
+}  // namespace auvplan

@@ -384,4 +384,14 @@ class GridPlanner {
   Stats stats_;
 };
 
+// The plain planners libauvplan_core ships (core/src/instantiations.cpp;
+// those over CostModel are declared in cost_model.h): users link them
+// instead of compiling them again in every file. A file built with Eigen's
+// malloc check (EIGEN_RUNTIME_NO_MALLOC, the allocation tests) instantiates
+// its own, so that the check covers the planner code.
+#ifndef EIGEN_RUNTIME_NO_MALLOC
+extern template class GridPlanner<2>;
+extern template class GridPlanner<3>;
+#endif
+
 }  // namespace auvplan
