@@ -685,10 +685,43 @@ void usage() {
   std::printf(
       "usage: auvplan bench [--quick] [--json FILE] [--filter SUBSTR] [--repeats N]\n"
       "                     [--no-scaling | --scaling-only] [--movingai-dir DIR]\n"
-      "  --quick       every workload at reduced size, one repeat (CI); exits 1 unless\n"
-      "                every incremental path cost equals the from-scratch cost\n"
-      "  --json FILE   write all figures as JSON (docs/performance.md)\n"
-      "  --footprint   the largest plain-mode grids that fit 512 KiB and 2 MiB\n");
+      "       auvplan bench --footprint\n"
+      "\n"
+      "Times first plans and three kinds of replan on seeded random 2D/3D grids\n"
+      "(and the Moving AI maze512-32-9 when found), each against a from-scratch\n"
+      "plan of the changed map, then a scaling curve (docs/performance.md).\n"
+      "\n"
+      "  --quick          grids at 1/8 (2D) or 1/4 (3D) of the side, one repeat: the CI\n"
+      "                   run; exits 1 unless every incremental path cost equals the\n"
+      "                   from-scratch cost. Its time depends mostly on whether the\n"
+      "                   Moving AI maze is found (it runs at full size, 512 x 512)\n"
+      "                   and on the machine's load\n"
+      "  --json FILE      also write every figure as JSON\n"
+      "  --filter SUBSTR  only the workloads whose name contains SUBSTR (e.g.\n"
+      "                   2d-512x512, lattice); skips the scaling curve\n"
+      "  --repeats N      N repeats per workload instead of the defaults (5; 3 for\n"
+      "                   maps over 1M cells and 3D lattice; medians are reported)\n"
+      "  --no-scaling     skip the scaling curve\n"
+      "  --scaling-only   only the scaling curve\n"
+      "  --movingai-dir DIR  folder with maze512-32-9.map (default: %s);\n"
+      "                   without it that workload is skipped with a note\n"
+      "  --footprint      print the largest plain-mode grids that fit 512 KiB and\n"
+      "                   2 MiB, and exit\n"
+      "  -h, --help       this text\n"
+      "\n"
+      "Columns: first_ms first plan (set_goal + plan from nothing), ns/exp and\n"
+      "ns/nbr its time per expansion and per neighbour, exp expansions, B/cell\n"
+      "memory per cell, q_hw queue high-water mark. Replans, each timed on plan()\n"
+      "after the change and compared with scr_ms, the same planner restarted on\n"
+      "the changed map:\n"
+      "  a  a block of 6 cells a side (6^2 or 6^3) appears on the path 10 cells ahead\n"
+      "  b  the vehicle moves 10 cells along the path, then a block appears 10\n"
+      "     cells ahead of it\n"
+      "  c  50 random cells at least max(8, side/8) cells from the path flip\n"
+      "     between free and blocked\n"
+      "x = scr_ms / a_ms; maxrel the largest relative path-cost difference to\n"
+      "the from-scratch plan (0 expected).\n",
+      AUVPLAN_MOVINGAI_DEFAULT_DIR);
 }
 
 }  // namespace
@@ -729,7 +762,9 @@ int bench_command(const std::vector<std::string>& args) {
               cpu_model().c_str(), o.quick ? "quick mode (reduced sizes, 1 repeat)" : "full run");
   std::printf(
       "times: medians; first = set_goal + plan from nothing; a/b/c replans = plan() after\n"
-      "the change (scr = the same planner restarted on the changed map; x = scr/a)\n\n");
+      "the change (scr = the same planner restarted on the changed map; x = scr/a)\n"
+      "a: a 6-cell block appears 10 cells ahead on the path; b: the vehicle moves 10 cells,\n"
+      "then a block appears 10 cells ahead; c: 50 cells far from the path flip (--help)\n\n");
   int failed = 0;
   std::vector<Result> work, scaling;
   if (o.workloads) {
