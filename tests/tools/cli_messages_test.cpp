@@ -28,7 +28,7 @@ bool has(const std::string& text, const std::string& part) {
 
 // A directory that certainly does not exist.
 fs::path missing_dir() {
-  const fs::path d = scratch_dir() / "no" / "such" / "dir";
+  fs::path d = scratch_dir() / "no" / "such" / "dir";
   fs::remove_all(scratch_dir() / "no");
   return d;
 }
@@ -113,7 +113,7 @@ TEST(CliMessages, BinaryScenarioShowsTheByteEscaped) {
   const fs::path elf = scratch_dir() / "prog.bin";
   write_text(elf, std::string("\x7f"
                               "ELF\x02\x01\x01\"\\\x00\x00\x00\x03\x00",
-                              15));
+                              14));
   const Outcome b = run_cli({"plan", elf.string()});
   EXPECT_EQ(b.code, 3);
   EXPECT_TRUE(has(b.err, elf.string() + ": ")) << b.err;
@@ -214,7 +214,9 @@ TEST(CliMessages, PlotEventLayerOnlyEventsThatFired) {
   const json j = json::parse(read_text(keep));
   const int w = j["size"][0].get<int>();
   auto at = [&](const char* layer, int x, int y) {
-    return j[layer][static_cast<std::size_t>(x + w * y)].get<int>();
+    return j[layer][static_cast<std::size_t>(x) +
+                    static_cast<std::size_t>(w) * static_cast<std::size_t>(y)]
+        .get<int>();
   };
   EXPECT_EQ(at("event", 0, 0), 0);  // never fired: not drawn as appearing
   ASSERT_TRUE(j.contains("event_not_reached"));
