@@ -28,9 +28,8 @@ bool has(const std::string& text, const std::string& part) {
 
 // A directory that certainly does not exist.
 fs::path missing_dir() {
-  fs::path d = scratch_dir() / "no" / "such" / "dir";
   fs::remove_all(scratch_dir() / "no");
-  return d;
+  return scratch_dir() / "no" / "such" / "dir";
 }
 
 TEST(CliMessages, PlotUnsupportedExtension) {
@@ -111,9 +110,10 @@ TEST(CliMessages, BinaryScenarioShowsTheByteEscaped) {
 
   // An ELF-like binary: NUL bytes after a quote and a backslash.
   const fs::path elf = scratch_dir() / "prog.bin";
-  write_text(elf, std::string("\x7f"
-                              "ELF\x02\x01\x01\"\\\x00\x00\x00\x03\x00",
-                              14));
+  static constexpr char kElf[] =
+      "\x7f"
+      "ELF\x02\x01\x01\"\\\x00\x00\x00\x03\x00";
+  write_text(elf, std::string(kElf, sizeof kElf - 1));
   const Outcome b = run_cli({"plan", elf.string()});
   EXPECT_EQ(b.code, 3);
   EXPECT_TRUE(has(b.err, elf.string() + ": ")) << b.err;
