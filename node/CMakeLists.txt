@@ -1,8 +1,9 @@
 # Portable node: CAN codec (tables generated from tools/can/auvplan.dbc) and
-# the planner task (planner_node.h, event_queue.h). Same flags as core: no
+# the planner task (node_core.h compiled once, planner_node.h the adapter). Same flags as core: no
 # exceptions, no RTTI, no heap, no stdio.
 add_library(auvplan_node STATIC
   src/can_codec.cpp
+  src/node_core.cpp
   src/planner_node.cpp)
 add_library(auvplan::node ALIAS auvplan_node)
 target_include_directories(auvplan_node PUBLIC

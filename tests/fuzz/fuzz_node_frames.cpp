@@ -69,7 +69,8 @@ class Harness {
     nc.max_rx_frames_per_tick = static_cast<std::uint32_t>(in_.range(1, 16));
     nc.max_expansions_per_tick = static_cast<std::uint32_t>(in_.range(1, 200));
     nc.max_tx_frames_per_tick = static_cast<std::uint32_t>(in_.range(1, 16));
-    nc.cell_budget_per_tick = static_cast<std::uint32_t>(in_.range(1, 300));
+    nc.current_deadband_m_s = 0.01 * static_cast<double>(in_.range(0, 5));
+    nc.current_min_interval_ns = 50000000ULL * static_cast<std::uint64_t>(in_.range(0, 3));
     nc.stale_timeout_ns = 200000000ULL;
     nc.status_period_ns = 100000000ULL;
     nc.start_on_goal = in_.flag();

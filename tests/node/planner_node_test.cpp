@@ -13,7 +13,6 @@
 
 #include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
-#include <auvplan/node/event_queue.h>
 
 #include "node_fakes.h"
 
@@ -200,36 +199,6 @@ struct Rig {
 
 const Dims kDims3{16, 16, 4};
 
-TEST(EventQueue, MatchesStdDequeAndCountsOverruns) {
-  EventQueue<int, 5> q;
-  std::deque<int> ref;
-  std::uint32_t refused = 0;
-  unsigned seed = 7;
-  for (int i = 0; i < 2000; ++i) {
-    seed = seed * 1103515245U + 12345U;
-    if ((seed >> 16) % 3U != 0U) {
-      const bool ok = q.push(i);
-      EXPECT_EQ(ok, ref.size() < 5);
-      if (ok)
-        ref.push_back(i);
-      else
-        ++refused;
-    } else {
-      int v = -1;
-      const bool ok = q.pop(v);
-      EXPECT_EQ(ok, !ref.empty());
-      if (ok) {
-        EXPECT_EQ(v, ref.front());
-        ref.pop_front();
-      }
-    }
-    ASSERT_EQ(q.size(), ref.size());
-    ASSERT_LE(q.size(), q.capacity());
-  }
-  EXPECT_EQ(q.overruns(), refused);
-  EXPECT_GT(refused, 0U);
-}
-
 TEST(PlannerNode, GoalAndPositionGiveAValidPlanHeaderAndContiguousWaypoints) {
   Rig<Planner3> r(kDims3);
   r.goal({14, 12, 2});
@@ -391,7 +360,8 @@ TEST(PlannerNode, CounterJumpsAndRepeatsAreCountedButAccepted) {
   }
   r.tick();
   EXPECT_EQ(r.node->stats().counter_jumps, 2U);  // 2 -> 6, 6 -> 6
-  EXPECT_EQ(r.node->stats().events_applied, 6U);
+  // all six accepted into the position slot; the newest is applied once
+  EXPECT_EQ(r.node->stats().events_applied, 1U);
 }
 
 TEST(PlannerNode, FloodIsReadAtMostNFramesPerTick) {
@@ -549,26 +519,28 @@ TEST(PlannerNode, StalePositionReportsInputStale) {
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
 }
 
-TEST(PlannerNode, FullEventQueueIsCountedNeverOverrun) {
+TEST(PlannerNode, FullObstacleFifoCoalescesAppearsAndNeverTouchesSlots) {
   NodeConfig cfg;
   cfg.max_rx_frames_per_tick = 32;
-  cfg.cell_budget_per_tick = 64;  // a big box takes many ticks
+  cfg.max_expansions_per_tick = 1;  // one cell change per tick: the FIFO stays full
   Rig<Planner3, 8> r(kDims3, cfg);
-  r.obstacle({0, 0, 0}, {15, 15, 1});  // 512 cells, ~16 cells per tick
-  for (int i = 0; i < 40; ++i) r.position({1 + i % 10, 5, 3});
+  r.obstacle({0, 0, 0}, {15, 15, 1});  // 512 cells
+  for (int i = 0; i < 20; ++i) r.obstacle({2 + (i % 5), 9, 3}, {2 + (i % 5), 9, 3});
+  for (int i = 0; i < 11; ++i) r.position({1 + i % 10, 5, 3});
   r.tick();
   EXPECT_TRUE(r.node->box_in_progress());
   EXPECT_EQ(r.node->stats().frames_received, 32U);
-  EXPECT_EQ(r.node->queued_events(), 7U);               // 8 queued, the box started
-  EXPECT_EQ(r.node->stats().queue_overruns, 32U - 8U);  // the rest of the tick's frames
-  r.tick();
-  EXPECT_LE(r.node->queued_events(), 8U);
+  // 8 in the FIFO (the first popped at once), 13 appears merged into one box
+  EXPECT_EQ(r.node->stats().queue_overruns, 13U);
+  EXPECT_EQ(r.node->stats().obstacles_coalesced, 13U);
+  EXPECT_EQ(r.node->stats().obstacles_dropped, 0U);
   EXPECT_EQ(r.node->stats().frames_dropped, r.node->stats().queue_overruns);
-  r.tick(700);  // 1 changed cell per tick
+  EXPECT_EQ(r.node->queued_events(), 7U + 1U);
+  r.tick(2000);
   EXPECT_FALSE(r.node->box_in_progress());
-  EXPECT_EQ(r.node->stats().frames_received, 41U);
-  EXPECT_EQ(r.node->stats().events_applied + r.node->stats().queue_overruns, 41U);
+  EXPECT_EQ(r.node->queued_events(), 0U);
   EXPECT_EQ(r.planner.grid().at(Cell{15, 15, 1}), Occupancy::kBlocked);
+  for (int x = 2; x <= 6; ++x) EXPECT_EQ(r.planner.grid().at(Cell{x, 9, 3}), Occupancy::kBlocked);
 }
 
 TEST(PlannerNode, CommandsStopStartClearReplan) {

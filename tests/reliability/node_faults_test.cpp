@@ -280,14 +280,18 @@ TEST(NodeFaults, ClockJumpsBackward) {
 TEST(NodeFaults, EventQueueFullDropsAndRecovers) {
   NodeConfig cfg;
   cfg.max_rx_frames_per_tick = 256;  // more than the queue
-  cfg.cell_budget_per_tick = 64;     // boxes take a tick per changed cell
+  cfg.max_expansions_per_tick = 1;   // boxes take a tick per changed cell
   Rig r(kDims, cfg);
   plan_once(r);
   AllocationCounter alloc;
   for (int i = 0; i < 200; ++i) ASSERT_TRUE(r.obstacle(Cell{0, 15, 0}, Cell{3, 15, 3}, i % 2 == 0));
   r.tick();
   EXPECT_EQ(r.node->stats().queue_overruns, 200U - 64U);
-  EXPECT_EQ(r.node->queued_events(), 63U) << "64 queued, the first one being applied";
+  // the same box again and again: the overflow merges into one clear and one
+  // appear box, exactly, nothing dropped
+  EXPECT_EQ(r.node->stats().obstacles_coalesced, 200U - 64U);
+  EXPECT_EQ(r.node->stats().obstacles_dropped, 0U);
+  EXPECT_EQ(r.node->queued_events(), 63U + 2U) << "64 queued, the first one being applied";
   EXPECT_TRUE(r.node->box_in_progress());
   for (int i = 0; i < 20000 && (r.node->queued_events() != 0U || r.node->box_in_progress()); ++i)
     tick_with_position(r, 1);
@@ -307,7 +311,7 @@ TEST(NodeFaults, PlannerQueueFullKeepsThePreviousPlan) {
   using Small = NodeRig<Planner>;
   // a corridor: y = 0 row free, everything else blocked -> tiny frontier
   NodeConfig cfg;
-  cfg.cell_budget_per_tick = 1U << 20U;  // the whole box in one tick
+  cfg.max_expansions_per_tick = 1U << 20U;  // the whole box in one tick
   Small r(Dims{40, 40, 1}, cfg, 24);
   ASSERT_EQ(r.init_status, Status::kOk);
   ASSERT_TRUE(r.obstacle(Cell{0, 1, 0}, Cell{39, 39, 0}));

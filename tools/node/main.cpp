@@ -48,11 +48,13 @@ constexpr const char* kUsage =
     "  --can IFNAME           CAN interface, e.g. vcan0 or can0\n"
     "  --scenario FILE        scenario (YAML or JSON, docs/scenarios.md)\n"
     "  --tick-ms N            tick period in ms (default 10)\n"
-    "  --max-expansions N     planner expansions per tick (default 2000)\n"
+    "  --max-expansions N     work budget per tick in expansion-equivalents\n"
+    "                         (default 2000; docs/realtime.md)\n"
     "  --max-rx N             frames read per tick (default 32)\n"
     "  --max-tx N             frames sent per tick (default 32)\n"
-    "  --cell-budget N        obstacle work per tick (default 1024; a changed\n"
-    "                         cell costs 64, a visited one 1)\n"
+    "  --current-deadband-mm N  current change (mm/s) that is ignored (default 20)\n"
+    "  --current-interval-ms N  least time between applied current changes\n"
+    "                         (default 1000)\n"
     "  --stale-ms N           position age that reports input_stale (default 2000)\n"
     "  --idle                 ignore the scenario's start/goal; wait for CAN\n"
     "  --verbose              debug log\n"
@@ -121,8 +123,12 @@ int parse(int argc, char** argv, Options& o) {
       if (!number("--max-rx", 1, 100000, o.node.max_rx_frames_per_tick)) return kExitUsage;
     } else if (a == "--max-tx") {
       if (!number("--max-tx", 1, 100000, o.node.max_tx_frames_per_tick)) return kExitUsage;
-    } else if (a == "--cell-budget") {
-      if (!number("--cell-budget", 1, 100000000, o.node.cell_budget_per_tick)) return kExitUsage;
+    } else if (a == "--current-deadband-mm") {
+      if (!number("--current-deadband-mm", 0, 10000, n)) return kExitUsage;
+      o.node.current_deadband_m_s = static_cast<double>(n) / 1000.0;
+    } else if (a == "--current-interval-ms") {
+      if (!number("--current-interval-ms", 0, 3600000, n)) return kExitUsage;
+      o.node.current_min_interval_ns = std::uint64_t{n} * 1000000ULL;
     } else if (a == "--stale-ms") {
       if (!number("--stale-ms", 1, 3600000, n)) return kExitUsage;
       o.node.stale_timeout_ns = std::uint64_t{n} * 1000000ULL;

@@ -98,8 +98,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (arg_u32(i, argc, argv, "--ticks", ticks) || arg_u32(i, argc, argv, "--seed", seed) ||
         arg_u32(i, argc, argv, "--max-expansions", cfg.max_expansions_per_tick) ||
-        arg_u32(i, argc, argv, "--max-rx", cfg.max_rx_frames_per_tick) ||
-        arg_u32(i, argc, argv, "--cell-budget", cfg.cell_budget_per_tick)) {
+        arg_u32(i, argc, argv, "--max-rx", cfg.max_rx_frames_per_tick)) {
       continue;
     }
     std::fprintf(
@@ -250,9 +249,8 @@ int main(int argc, char** argv) {
               100.0 * static_cast<double>(blocked) /
                   static_cast<double>(dims.width * dims.height * dims.depth),
               bytes >> 20U);
-  std::printf("budgets: %u rx frames, %u expansions, %u cell work, %u tx frames per tick\n",
-              cfg.max_rx_frames_per_tick, cfg.max_expansions_per_tick, cfg.cell_budget_per_tick,
-              cfg.max_tx_frames_per_tick);
+  std::printf("budgets: %u rx frames, %u expansion-equivalents, %u tx frames per tick\n",
+              cfg.max_rx_frames_per_tick, cfg.max_expansions_per_tick, cfg.max_tx_frames_per_tick);
   std::printf("ticks %zu: p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us, mean %.1f us\n",
               us.size(), pct(0.50), pct(0.99), pct(0.999), sorted.back(),
               sum / static_cast<double>(us.size()));
