@@ -55,6 +55,8 @@ endif()
 
 # Planner task (planner_node.h) through FakeCanBus / FakeClock.
 auvplan_node_test(test_planner_node planner_node_test.cpp)
+# Real-time regressions (slots, sliced clear, current dead-band, RX stamps).
+auvplan_node_test(test_node_realtime node_realtime_test.cpp)
 
 # No allocation after start-up (tests/support/counting_alloc.h; own main()).
 add_executable(test_node_alloc node_alloc_test.cpp test_panic.cpp)
