@@ -490,11 +490,15 @@ bool NodeCore::charge(std::uint64_t units) noexcept {
   return budget_ > 0U;
 }
 
-void NodeCore::timed_call_end(std::uint64_t t0) noexcept {
+// Records the duration of a planner call that began at t0; returns the end.
+std::uint64_t NodeCore::timed_call_end(std::uint64_t t0) noexcept {
   const std::uint64_t t1 = now_ns();
-  const std::uint64_t us = t1 >= t0 ? (t1 - t0) / 1000U : 0U;
+  const std::uint64_t ns = t1 >= t0 ? t1 - t0 : 0U;
+  stats_.planner_ns += ns;
+  const std::uint64_t us = ns / 1000U;
   const std::uint32_t u = us > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(us);
   if (u > stats_.max_call_us) stats_.max_call_us = u;
+  return t1;
 }
 
 void NodeCore::activate() noexcept {
@@ -723,8 +727,7 @@ void NodeCore::run_planner() noexcept {
   std::uint32_t expansions = 0;
   const std::uint64_t t0 = now_ns();
   const Status st = ops_.step(ops_.ctx, max_n, expansions);
-  const std::uint64_t t1 = now_ns();
-  timed_call_end(t0);
+  const std::uint64_t t1 = timed_call_end(t0);
   const std::uint64_t us = t1 >= t0 ? (t1 - t0) / 1000U : 0U;
   stats_.last_step_us = us > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(us);
   stats_.expansions += expansions;

@@ -90,6 +90,7 @@ struct NodeStats {
   std::uint64_t work_units = 0;        ///< budget units charged, total (docs/realtime.md)
   std::uint32_t last_step_us = 0;      ///< duration of the last planner step
   std::uint32_t max_call_us = 0;       ///< longest single planner call seen
+  std::uint64_t planner_ns = 0;        ///< time inside timed planner calls, total
 };
 
 /// Stable lower-case name ("path_valid") of a heartbeat state. O(1).
@@ -188,6 +189,8 @@ class NodeCore {
   void tick() noexcept;
 
   [[nodiscard]] const NodeStats& stats() const noexcept { return stats_; }
+  /// Restarts the max_call_us peak (benchmarks measure it per phase). O(1).
+  void reset_peaks() noexcept { stats_.max_call_us = 0; }
   [[nodiscard]] PlannerState state() const noexcept { return state_; }
   [[nodiscard]] const NodeConfig& config() const noexcept { return config_; }
   [[nodiscard]] const WorkCosts& work_costs() const noexcept { return costs_; }
@@ -238,7 +241,7 @@ class NodeCore {
   void apply_obstacles() noexcept;
   bool run_job() noexcept;
   bool charge(std::uint64_t units) noexcept;
-  void timed_call_end(std::uint64_t t0) noexcept;
+  std::uint64_t timed_call_end(std::uint64_t t0) noexcept;
   void run_planner() noexcept;
   void consider_publishing() noexcept;
   void restart_publication() noexcept;

@@ -134,6 +134,7 @@ class PlannerNode {
   void tick() noexcept { core_.tick(); }
 
   [[nodiscard]] const NodeStats& stats() const noexcept { return core_.stats(); }
+  void reset_peaks() noexcept { core_.reset_peaks(); }
   [[nodiscard]] PlannerState state() const noexcept { return core_.state(); }
   [[nodiscard]] const NodeConfig& config() const noexcept { return core_.config(); }
   [[nodiscard]] const WorkCosts& costs() const noexcept { return core_.work_costs(); }
