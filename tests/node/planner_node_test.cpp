@@ -679,5 +679,191 @@ TEST(PlannerNode, PathLongerThanTheNodeCapacityIsReported) {
   EXPECT_EQ(small.plan_id(), 0U);
 }
 
+
+// ---- slots, FIFO, budget, clear, currents (node_core.h) ------------------------
+
+namespace slots {
+
+// Obstacle reports of single cells in random order, FIFO never full: the
+// grid ends exactly as applying them one by one (a plain reference).
+TEST(PlannerNodeSlots, ObstacleFifoKeepsTheBusOrder) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    Rig<Planner2> r(Dims{12, 12, 1});
+    std::vector<int> ref(144, 0);
+    unsigned s = seed;
+    for (int round = 0; round < 10; ++round) {
+      for (int i = 0; i < 20; ++i) {
+        s = s * 1103515245U + 12345U;
+        const int x = static_cast<int>((s >> 8) % 12U);
+        const int y = static_cast<int>((s >> 16) % 12U);
+        const bool appear = ((s >> 24) & 1U) != 0U;
+        r.obstacle({x, y, 0}, {x, y, 0}, appear);
+        ref[static_cast<std::size_t>(y * 12 + x)] = appear ? 1 : 0;
+      }
+      r.tick(40);
+      ASSERT_EQ(r.node->stats().queue_overruns, 0U);
+      for (int y = 0; y < 12; ++y) {
+        for (int x = 0; x < 12; ++x) {
+          ASSERT_EQ(r.planner.grid().at(Cell{x, y, 0}) == Occupancy::kBlocked,
+                    ref[static_cast<std::size_t>(y * 12 + x)] == 1)
+              << "seed " << seed << " cell " << x << "," << y;
+        }
+      }
+    }
+  }
+}
+
+// FIFO full: a clear merges only into an exactly box-shaped union, else it
+// is dropped (counted) and its cells stay blocked - never a cell freed that
+// no report cleared.
+TEST(PlannerNodeSlots, OverflowClearsNeverFreeUnreportedCells) {
+  NodeConfig cfg;
+  cfg.max_expansions_per_tick = 1;  // one change per tick: the FIFO stays full
+  Rig<Planner2, 4> r(Dims{20, 20, 1}, cfg);
+  r.obstacle({0, 0, 0}, {19, 9, 0});  // 200 cells: long enough
+  r.obstacle({0, 15, 0}, {0, 15, 0});
+  r.obstacle({5, 15, 0}, {5, 15, 0});
+  r.obstacle({10, 15, 0}, {10, 15, 0});  // FIFO: 1 popped + 3 queued; now full
+  r.obstacle({0, 15, 0}, {0, 15, 0}, false);  // overflow clear box
+  r.obstacle({0, 15, 0}, {0, 15, 0}, false);  // the same box: merged
+  r.obstacle({10, 15, 0}, {10, 15, 0}, false);  // a gap between: dropped
+  r.obstacle({5, 15, 0}, {5, 16, 0}, true);     // appear overflow
+  r.tick();
+  EXPECT_EQ(r.node->stats().queue_overruns, 4U);
+  EXPECT_EQ(r.node->stats().obstacles_coalesced, 3U);
+  EXPECT_EQ(r.node->stats().obstacles_dropped, 1U);
+  r.tick(400);
+  EXPECT_EQ(r.node->queued_events(), 0U);
+  EXPECT_EQ(r.planner.grid().at(Cell{0, 15, 0}), Occupancy::kFree);
+  EXPECT_EQ(r.planner.grid().at(Cell{10, 15, 0}), Occupancy::kBlocked) << "dropped clear";
+  EXPECT_EQ(r.planner.grid().at(Cell{5, 16, 0}), Occupancy::kBlocked);
+}
+
+// start / stop: the last one read wins; clear and replan are flags.
+TEST(PlannerNodeSlots, LastStartOrStopWins) {
+  Rig<Planner3> r(kDims3);
+  r.goal({14, 12, 2});
+  r.position({1, 2, 1});
+  r.command(CommandType::kStop);
+  r.tick();
+  EXPECT_FALSE(r.node->active()) << "stop after the goal's start";
+  r.command(CommandType::kStop);
+  r.command(CommandType::kStart);
+  r.command(CommandType::kReplan);
+  r.command(CommandType::kReplan);
+  r.settle();
+  EXPECT_TRUE(r.node->active());
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+  EXPECT_EQ(r.node->plan_id(), 1U) << "two replans in one tick are one";
+}
+
+// Command clear walks the record of CAN boxes under the tick budget: every
+// tick's visits fit the budget, CAN cells are freed, static ones kept.
+TEST(PlannerNodeSlots, ClearIsSlicedUnderTheBudget) {
+  NodeConfig cfg;
+  cfg.max_expansions_per_tick = 20;  // 160 units per tick in 2D
+  const std::vector<std::pair<Cell, Cell>> walls = {{{30, 0, 0}, {30, 20, 0}}};
+  Rig<Planner2> r(Dims{64, 64, 1}, cfg, CostParams{}, walls);
+  for (int i = 0; i < 40; ++i) r.obstacle({i, 40, 0}, {i, 40 + i % 7, 0});  // > kRecordBoxes
+  r.obstacle({25, 0, 0}, {35, 5, 0});  // over the static wall too
+  for (int i = 0; i < 5000 && (r.bus.rx_pending() != 0U || r.node->box_in_progress() ||
+                              r.node->queued_events() != 0U);
+       ++i) {
+    r.tick();
+  }
+  ASSERT_EQ(r.planner.grid().at(Cell{39, 44, 0}), Occupancy::kBlocked);
+  const std::uint32_t change = r.node->costs().per_cell_change;
+  const std::uint64_t budget = 20U * r.node->costs().per_expansion;
+  r.command(CommandType::kClear);
+  int ticks = 0;
+  std::uint64_t visited = r.node->stats().cells_visited;
+  std::uint64_t changed = r.node->stats().cells_changed;
+  do {
+    r.tick();
+    ++ticks;
+    const std::uint64_t v = r.node->stats().cells_visited - visited;
+    const std::uint64_t c = r.node->stats().cells_changed - changed;
+    // the first change of a tick may overrun the budget; nothing else does
+    EXPECT_LE(v + (c > 0U ? (c - 1U) * change : 0U), budget + 1U) << "tick " << ticks;
+    visited = r.node->stats().cells_visited;
+    changed = r.node->stats().cells_changed;
+  } while (r.node->clear_in_progress() && ticks < 100000);
+  EXPECT_GT(ticks, 1);
+  for (int i = 0; i < 40; ++i) EXPECT_EQ(r.planner.grid().at(Cell{i, 40 + i % 7, 0}), Occupancy::kFree);
+  EXPECT_EQ(r.planner.grid().at(Cell{25, 0, 0}), Occupancy::kFree);
+  EXPECT_EQ(r.planner.grid().at(Cell{30, 3, 0}), Occupancy::kBlocked) << "static wall freed";
+}
+
+// The budget: each tick's planner step gets what the node's own work left,
+// and cell changes stop when the budget is spent.
+TEST(PlannerNodeSlots, OneBudgetForChangesAndSearch) {
+  NodeConfig cfg;
+  cfg.max_expansions_per_tick = 300;
+  CostParams cp;
+  cp.c = 0.5;
+  cp.r_max = 2.0;
+  Rig<Planner3> r(Dims{24, 24, 8}, cfg, cp);
+  r.goal({20, 20, 4});
+  r.position({2, 2, 4});
+  const WorkCosts wc = r.node->costs();
+  EXPECT_EQ(wc.per_expansion, 26U);
+  EXPECT_EQ(wc.per_cell_change, 125U + 343U * 26U);  // (2r+1)^3 + (2r+3)^3 * 1 * 26
+  r.obstacle({8, 8, 0}, {9, 9, 7});
+  std::uint64_t changed = 0;
+  std::uint64_t expansions = 0;
+  for (int i = 0; i < 400; ++i) {
+    if (i % 10 == 0) r.position({2, 2, 4});
+    r.tick();
+    const std::uint64_t c = r.node->stats().cells_changed - changed;
+    const std::uint64_t e = r.node->stats().expansions - expansions;
+    changed = r.node->stats().cells_changed;
+    expansions = r.node->stats().expansions;
+    const std::uint64_t units = 300U * 26U;
+    EXPECT_LE(c, units / wc.per_cell_change > 1U ? units / wc.per_cell_change : 1U);
+    EXPECT_LE(e * wc.per_expansion + (c > 1U ? (c - 1U) * wc.per_cell_change : 0U), units + 26U);
+  }
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+}
+
+// Per-cell current: within the dead-band nothing happens; beyond it the
+// value reaches the planner, at most one batch per interval.
+TEST(PlannerNodeSlots, CurrentDeadBandAndRateLimit) {
+  NodeConfig cfg;
+  cfg.current_deadband_m_s = 0.05;
+  cfg.current_min_interval_ns = 500000000ULL;  // 0.5 s
+  CostParams cp;
+  cp.model = CurrentModel::kEnergy;
+  cp.a = 1.0;
+  cp.per_cell_current = true;
+  Rig<Planner3> r(kDims3, cfg, cp);
+  r.goal({14, 12, 2});
+  r.position({1, 2, 1});
+  r.settle();
+  auto measure = [&](float u) {
+    CurrentMeasurementMsg m;
+    m.cell = Rig<Planner3>::can_cell(Cell{5, 5, 1});
+    m.u_m_s = u;
+    r.inject(m, MessageKind::kCurrentMeasurement);
+  };
+  const std::uint32_t index = r.planner.grid().index(Cell{5, 5, 1});
+  measure(0.04F);  // inside the band around 0
+  r.tick();
+  EXPECT_EQ(r.planner.cost().current().at(index).x(), 0.0);
+  EXPECT_EQ(r.node->stats().currents_ignored, 1U);
+  measure(0.30F);
+  r.tick();
+  EXPECT_NEAR(r.planner.cost().current().at(index).x(), 0.30, 1e-9);
+  measure(0.60F);  // 10 ms later: waits
+  measure(0.70F);  // the newest wins
+  r.tick(10);
+  EXPECT_NEAR(r.planner.cost().current().at(index).x(), 0.30, 1e-9);
+  r.tick(45);  // past 0.5 s
+  EXPECT_NEAR(r.planner.cost().current().at(index).x(), 0.70, 1e-9);
+  r.settle();
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+}
+
+}  // namespace slots
+
 }  // namespace
 }  // namespace auvplan::node
