@@ -55,3 +55,7 @@ endforeach()
 set_tests_properties(core.movingai.arena PROPERTIES LABELS core)
 set_tests_properties(core.movingai.maze PROPERTIES LABELS "core;heavy")
 add_subdirectory(cost)
+
+# Real-time behaviour: replans that used to overflow recover by themselves,
+# budgets bound the work per step.
+auvplan_core_test(core_replan_recovery_test replan_recovery_test.cpp)
