@@ -172,8 +172,11 @@ TEST(BadInput, StartOrGoalBlocked) {
   EXPECT_EQ(q.plan(), Status::kGoalBlocked);
 }
 
-// stats().search.last_step_expansions is the work done by the last step();
-// a step() that returns early because the start or goal is blocked did none.
+// stats().search.last_step_expansions is the expansions of the last step(),
+// last_step_work all its work (never above the budget); a step() that
+// returns early because the start or goal is blocked expanded nothing. A
+// change is applied by the following steps (queued re-derivation), so the
+// early return comes once that is done.
 TEST(BadInput, EarlyReturnReportsNoWork) {
   Fixture<2> fx(Dims{20, 20, 1});
   ASSERT_EQ(fx.status(), Status::kOk);
@@ -183,17 +186,31 @@ TEST(BadInput, EarlyReturnReportsNoWork) {
   // the first steps clear the search state (part of their budget), then expand
   for (int i = 0; i < 100 && p.stats().search.last_step_expansions == 0; ++i) {
     ASSERT_EQ(p.step(3), Status::kInProgress);
+    ASSERT_LE(p.stats().search.last_step_work, 3U);
   }
   EXPECT_GT(p.stats().search.last_step_expansions, 0U);
   EXPECT_LE(p.stats().search.last_step_expansions, 3U);
+  auto steps_until_done = [&p](std::uint32_t k) {
+    Status st = Status::kInProgress;
+    for (int i = 0; i < 100 && st == Status::kInProgress; ++i) {
+      st = p.step(k);
+      EXPECT_LE(p.stats().search.last_step_work, k);
+    }
+    return st;
+  };
   ASSERT_EQ(p.set_blocked(Cell{19, 19, 0}, true), Status::kOk);
-  EXPECT_EQ(p.step(1), Status::kGoalBlocked);
+  EXPECT_TRUE(p.changes_pending());
+  EXPECT_EQ(steps_until_done(1), Status::kGoalBlocked);
   EXPECT_EQ(p.stats().search.last_step_expansions, 0U);
   ASSERT_EQ(p.set_blocked(Cell{19, 19, 0}, false), Status::kOk);
-  ASSERT_EQ(p.step(2), Status::kInProgress);
-  EXPECT_EQ(p.stats().search.last_step_expansions, 2U);
+  for (int i = 0; i < 100 && p.stats().search.last_step_expansions == 0; ++i) {
+    ASSERT_EQ(p.step(2), Status::kInProgress);
+    ASSERT_LE(p.stats().search.last_step_work, 2U);
+  }
+  EXPECT_GT(p.stats().search.last_step_expansions, 0U);
+  EXPECT_LE(p.stats().search.last_step_expansions, 2U);
   ASSERT_EQ(p.set_blocked(Cell{0, 0, 0}, true), Status::kOk);
-  EXPECT_EQ(p.step(1), Status::kStartBlocked);
+  EXPECT_EQ(steps_until_done(1), Status::kStartBlocked);
   EXPECT_EQ(p.stats().search.last_step_expansions, 0U);
 }
 

@@ -11,7 +11,13 @@
 //   double threat(std::uint32_t cell) const;         // kInfinity: cannot enter
 //   struct Params; bytes_required(dims, params); init(arena, grid, params);
 //   template <class F> void on_cell_changed(std::uint32_t cell, bool blocked, F&& f);
-//       keeps derived fields current; f(q) for each cell whose edges changed.
+//       keeps derived fields current; f(q) for each cell whose edges changed;
+//   or the queued form (GridPlanner prefers it when present):
+//   void note_cell_changed(std::uint32_t cell, bool blocked);      // O(1)
+//   bool field_repair_pending() const;                             // O(1)
+//   template <class F> std::uint32_t repair_field(std::uint32_t max_units, F&& f);
+//       at most max_units units of derived-field repair, f(q) for each cell
+//       whose edges into it changed; returns the units used.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +47,12 @@ struct LengthCost {
   bool has_turn_cost() const noexcept { return false; }
   template <class F>
   void on_cell_changed(std::uint32_t /*cell*/, bool /*blocked*/, F&& /*changed*/) noexcept {}
+  void note_cell_changed(std::uint32_t /*cell*/, bool /*blocked*/) noexcept {}
+  bool field_repair_pending() const noexcept { return false; }
+  template <class F>
+  std::uint32_t repair_field(std::uint32_t /*max_units*/, F&& /*changed*/) noexcept {
+    return 0;
+  }
   double edge(std::uint32_t /*from*/, std::uint32_t /*to*/, int move) const noexcept {
     return Moves<kDim>::move(move).length;
   }

@@ -57,11 +57,16 @@ class CurrentField {
 
   [[nodiscard]] bool uniform() const noexcept { return samples_ == nullptr; }
 
-  /// Replaces the current of a uniform field. kInvalidArgument for a
-  /// per-cell field or a non-finite value. O(1).
+  /// Replaces the current of a uniform field with `w` quantised like a
+  /// per-cell sample (kScale steps), so that a value within half a step of
+  /// the stored one leaves it unchanged. kInvalidArgument for a per-cell
+  /// field or a value that is not finite or beyond +-kMaxComponent. O(1).
   [[nodiscard]] Status set_uniform(const Vec3& w) noexcept {
     if (samples_ != nullptr || !finite(w)) return Status::kInvalidArgument;
-    uniform_ = w;
+    for (int k = 0; k < 3; ++k) {
+      if (std::fabs(w[k]) > kMaxComponent) return Status::kInvalidArgument;
+    }
+    uniform_ = Vec3(quantise(w.x()) * kScale, quantise(w.y()) * kScale, quantise(w.z()) * kScale);
     if (kDim == 2) uniform_.z() = 0.0;
     max_speed_ = uniform_.norm();
     return Status::kOk;

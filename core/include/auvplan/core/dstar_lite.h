@@ -26,9 +26,32 @@
 
 namespace auvplan {
 
+/// A step's work budget, in ticks: kTicksPerUnit ticks are one
+/// expansion-equivalent (the unit of step(n)). Every bounded operation is
+/// charged before it runs and runs only if the rest of the budget covers
+/// it, so `used` never exceeds the budget given.
+struct Work {
+  static constexpr std::uint64_t kTicksPerUnit = 1024;
+  std::uint64_t left = 0;
+  std::uint64_t used = 0;
+  static Work units(std::uint32_t n) noexcept {
+    return Work{static_cast<std::uint64_t>(n) * kTicksPerUnit, 0};
+  }
+  [[nodiscard]] bool afford(std::uint64_t ticks) const noexcept { return ticks <= left; }
+  void charge(std::uint64_t ticks) noexcept {
+    left -= ticks;
+    used += ticks;
+  }
+  /// Whole units used, rounded up.
+  [[nodiscard]] std::uint32_t used_units() const noexcept {
+    return static_cast<std::uint32_t>((used + kTicksPerUnit - 1U) / kTicksPerUnit);
+  }
+};
+
 struct SearchStats {
   std::uint64_t expansions = 0;            ///< vertices popped since init
-  std::uint32_t last_step_expansions = 0;  ///< work done by the last step()
+  std::uint32_t last_step_expansions = 0;  ///< expansions in the last step()
+  std::uint32_t last_step_work = 0;        ///< units of work charged to it (<= its budget)
   std::uint32_t queue_size = 0;
   std::uint32_t queue_capacity = 0;
   std::uint32_t queue_high_water = 0;  ///< largest queue size since init
@@ -58,13 +81,13 @@ class DStarLite {
     return Status::kOk;
   }
 
-  /// Forgets all search state: the next step()s plan from scratch. O(queue
-  /// size) here; clearing g (O(states)) is done by the following step()s as
-  /// part of their budget (kResetPerExpansion states per expansion), so a
-  /// new goal never stalls a control loop.
+  /// Forgets all search state: the next step()s plan from scratch. O(1)
+  /// here; emptying the queue (kPopTicks per entry) and clearing g
+  /// (reset_ticks_per_state() per state) are done by the following step()s
+  /// as part of their budget, so a new goal never stalls a control loop.
   void restart(std::uint32_t start) noexcept {
-    heap_.clear();
     overflow_ = false;
+    raising_ = false;
     km_ = 0.0;
     start_ = start;
     last_ = start;
@@ -73,54 +96,87 @@ class DStarLite {
     resetting_ = true;
   }
 
-  /// States cleared per unit of step() budget while a restart is pending
-  /// (a store of one double, against the ~100 ns of an expansion).
-  static constexpr std::uint32_t kResetPerExpansion = 64;
+  /// Unit costs, in Work ticks (kTicksPerUnit = one expansion, which
+  /// relaxes kDegree predecessors: kMoves in plain mode, kHeadings states of
+  /// one cell in lattice mode). Removing one queue entry during a reset is
+  /// one heap operation, 1/kDegree of an expansion; clearing g is a store
+  /// of one double, 1/(16 kDegree) of an expansion (2D plain: 128 states per
+  /// unit, 3D plain: 416, 3D lattice: 432). Re-deriving one state
+  /// (state_changed) costs kDegree successor evaluations: one unit.
+  static constexpr int kDegree = Graph::kHeadings == 1 ? Graph::kMoves : Graph::kHeadings;
+  static constexpr std::uint64_t kExpansionTicks = Work::kTicksPerUnit;
+  static constexpr std::uint64_t kPopTicks = Work::kTicksPerUnit / kDegree;
+  static constexpr std::uint64_t kResetStatesPerUnit = 16U * kDegree;
+  /// States cleared per unit of budget (kept under its old name).
+  static constexpr std::uint64_t kResetPerExpansion = kResetStatesPerUnit;
 
   /// The vehicle is now at `start`. O(1); the cost is paid in later steps.
   void set_start(std::uint32_t start) noexcept { start_ = start; }
 
   /// The outgoing edges of `s` may have changed: recompute rhs(s). O(degree).
-  void state_changed(std::uint32_t s) noexcept {
-    if (resetting_) return;  // the fresh search will see the change anyway
+  /// Returns whether the search had to do it (false while a restart is
+  /// pending: the fresh search will see the change anyway).
+  bool state_changed(std::uint32_t s) noexcept {
+    if (resetting_) return false;
     sync_start();
-    if (graph_->is_goal(s)) return;
+    if (graph_->is_goal(s)) return true;
     set_rhs(s, best_through_successors(s));
+    return true;
   }
 
-  /// At most `max_expansions` vertex expansions. Returns kOk when the start
-  /// is consistent (path cost final), kNoPath when it is consistent and
-  /// unreachable, kInProgress when the budget ran out first, and
-  /// kCapacityExceeded once the queue has refused an insertion (until
-  /// restart()). O(max_expansions * degree * log queue).
+  /// Whether a restart's reset is still pending.
+  [[nodiscard]] bool resetting() const noexcept { return resetting_; }
+  /// Whether the queue has refused an insertion since the last restart().
+  [[nodiscard]] bool overflowed() const noexcept { return overflow_; }
+  /// Starts a new high-water mark at the current queue size. O(1).
+  void reset_high_water() noexcept { heap_.reset_high_water(); }
+
+  /// At most `max_expansions` expansion-equivalents of work (run()).
   [[nodiscard]] Status step(std::uint32_t max_expansions) noexcept {
+    Work w = Work::units(max_expansions);
+    return run(w);
+  }
+
+  /// Continues a pending reset, a pending raise, then expands vertices, all
+  /// charged to `w` (an expansion, and each predecessor an underconsistent
+  /// expansion re-derives, is one unit; see the unit costs above). Returns
+  /// kOk when the start is consistent (path cost final), kNoPath when it is
+  /// consistent and unreachable, kInProgress when the budget ran out first,
+  /// and kCapacityExceeded once the queue has refused an insertion (until
+  /// restart()). O(budget * degree * log queue).
+  [[nodiscard]] Status run(Work& w) noexcept {
     sync_start();
+    const std::uint64_t used0 = w.used;
     std::uint32_t n = 0;
     Status result = Status::kInProgress;
-    if (resetting_) {
-      std::uint32_t used = 0;
-      const bool done = continue_reset(max_expansions, used);
-      if (!done) {
-        stats_.last_step_expansions = 0;
-        return result;
-      }
-      max_expansions -= used;
+    if (resetting_ && !continue_reset(w)) {
+      stats_.last_step_expansions = 0;
+      stats_.last_step_work = static_cast<std::uint32_t>(
+          (w.used - used0 + Work::kTicksPerUnit - 1U) / Work::kTicksPerUnit);
+      return result;
     }
     for (;;) {
       if (overflow_) {
         result = Status::kCapacityExceeded;
         break;
       }
+      if (raising_) {
+        if (!continue_raise(w)) break;
+        continue;
+      }
       if (start_consistent()) {
         // the start may stay overconsistent (g > rhs): rhs(start) is its cost
         result = rhs(start_) == kInfinity ? Status::kNoPath : Status::kOk;
         break;
       }
-      if (n >= max_expansions) break;
+      if (!w.afford(kExpansionTicks)) break;
+      w.charge(kExpansionTicks);
       ++n;
       expand_top();
     }
     stats_.last_step_expansions = n;
+    stats_.last_step_work = static_cast<std::uint32_t>((w.used - used0 + Work::kTicksPerUnit - 1U) /
+                                                       Work::kTicksPerUnit);
     stats_.expansions += n;
     stats_.queue_size = heap_.size();
     stats_.queue_high_water = heap_.high_water();
@@ -157,20 +213,59 @@ class DStarLite {
   }
 
  private:
-  // Clears the next slice of g; when done, seeds the goals. Returns whether
-  // the reset is complete. Each kResetPerExpansion states count as one unit
-  // of `budget`, added to `used`.
-  bool continue_reset(std::uint32_t budget, std::uint32_t& used) noexcept {
-    const std::uint64_t quota = static_cast<std::uint64_t>(budget) * kResetPerExpansion;
+  // Empties the queue, then clears the next slice of g; when done, seeds
+  // the goals (kHeadings heap insertions, part of the last slice). Returns
+  // whether the reset is complete.
+  bool continue_reset(Work& w) noexcept {
+    while (!heap_.empty()) {
+      if (!w.afford(kPopTicks)) return false;
+      w.charge(kPopTicks);
+      heap_.pop_top();
+    }
+    const std::uint64_t quota = w.left * kResetStatesPerUnit / Work::kTicksPerUnit;
     const std::uint64_t left = states_ - reset_next_;
     const auto n = static_cast<std::uint32_t>(quota < left ? quota : left);
     for (std::uint32_t i = 0; i < n; ++i) g_[reset_next_ + i] = kInfinity;
     reset_next_ += n;
-    used = (n + kResetPerExpansion - 1U) / kResetPerExpansion;
+    w.charge((static_cast<std::uint64_t>(n) * Work::kTicksPerUnit + kResetStatesPerUnit - 1U) /
+             kResetStatesPerUnit);
     if (reset_next_ < states_) return false;
     resetting_ = false;
+    heap_.reset_high_water();
     graph_->for_each_goal([this](std::uint32_t goal) { set_rhs(goal, 0.0); });
     return true;
+  }
+
+  // The second half of an underconsistent expansion of raise_u_: every
+  // predecessor whose rhs went through it is re-derived, one unit each, and
+  // the walk resumes in the next step when the budget runs out. The
+  // predecessors done so far are a bit mask (bit: move in plain mode, the
+  // predecessor's heading in lattice mode), so a map change in between that
+  // adds or drops predecessors cannot make the walk skip one (the changed
+  // ones are re-derived by the planner anyway).
+  bool continue_raise(Work& w) noexcept {
+    bool done = true;
+    const std::uint32_t u = raise_u_;
+    const double g_old = raise_g_old_;
+    graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
+      if (!done) return;
+      const int bit = Graph::kHeadings == 1 ? move : graph_->heading_of(p);
+      const std::uint32_t mask = 1U << static_cast<unsigned>(bit);
+      if ((raise_done_ & mask) != 0U) return;
+      if (graph_->is_goal(p) || rhs(p) != c + g_old) {
+        raise_done_ |= mask;
+        return;
+      }
+      if (!w.afford(kExpansionTicks)) {
+        done = false;
+        return;
+      }
+      w.charge(kExpansionTicks);
+      raise_done_ |= mask;
+      set_rhs(p, best_through_successors(p));
+    });
+    if (done) raising_ = false;
+    return done;
   }
 
   Key key_of(std::uint32_t s, double g, double rhs) const noexcept {
@@ -275,10 +370,10 @@ class DStarLite {
     } else {
       set_rhs(u, 0.0);
     }
-    graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int /*move*/) {
-      if (graph_->is_goal(p)) return;
-      if (rhs(p) == c + g_old) set_rhs(p, best_through_successors(p));
-    });
+    raising_ = true;
+    raise_u_ = u;
+    raise_g_old_ = g_old;
+    raise_done_ = 0;
   }
 
   const Graph* graph_ = nullptr;
@@ -293,6 +388,10 @@ class DStarLite {
   bool ready_ = false;
   bool resetting_ = false;
   std::uint32_t reset_next_ = 0;
+  bool raising_ = false;  ///< an underconsistent expansion is half done
+  std::uint32_t raise_u_ = 0;
+  double raise_g_old_ = 0.0;
+  std::uint32_t raise_done_ = 0;
   SearchStats stats_;
 };
 

@@ -11,12 +11,20 @@
 //   while (planner.step(1000) == Status::kInProgress) { /* other work */ }
 //   planner.set_blocked(c, true);  planner.plan();   // incremental replan
 //
+// Real-time contract: every call after init() is O(1), O(its budget) or
+// O(the size of the change it reports); the bound is in each comment. Work
+// that can outgrow a tick (distance-field repair, re-deriving the vertices
+// a change touched, clearing after a restart, path extraction) is queued in
+// fixed memory and done inside step(n), charged to the same budget in
+// expansion-equivalents (unit costs: DStarLite and the step() comment).
+//
 // Not thread-safe; no call allocates, throws or blocks.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 
 #include "auvplan/core/arena.h"
 #include "auvplan/core/cell_graph.h"
@@ -33,7 +41,19 @@ struct PlannerConfig {
   bool corner_cutting = false;
   std::uint32_t queue_capacity = 0;  ///< 0: default_queue_capacity()
   std::uint32_t path_capacity = 0;   ///< 0: default_path_capacity()
+  /// A uniform-current change that does not shrink the heuristic: true
+  /// re-derives every vertex in a sliced pass (keeps the search), false
+  /// restarts it (docs/design.md compares the two).
+  bool rederive_on_current_change = false;
 };
+
+/// Re-derivation queue entries (cells) kept when more cells than that are
+/// pending, a sliced sweep of the dirty bits takes over: one per 32 cells,
+/// at least 64, at most one per cell.
+constexpr std::uint32_t default_dirty_capacity(std::uint64_t cells) noexcept {
+  const std::uint64_t q = cells / 32U < 64U ? 64U : cells / 32U;
+  return static_cast<std::uint32_t>(q < cells ? q : cells);
+}
 
 /// Queue entries for `cells` storage cells when the caller does not say:
 /// one per 16 cells (the D* Lite frontier is a surface, not a volume), at
@@ -49,6 +69,26 @@ constexpr std::uint32_t default_path_capacity(std::uint64_t cells) noexcept {
   return static_cast<std::uint32_t>(p < cells ? p : cells);
 }
 
+
+namespace planner_detail {
+// Whether a cost policy has the queued field-repair interface (cost.h).
+template <class C, class = void>
+struct QueuedField : std::false_type {};
+template <class C>
+struct QueuedField<C, std::void_t<decltype(std::declval<const C&>().field_repair_pending())>>
+    : std::true_type {};
+// The cost of one unit of field repair in Work ticks, if the policy says
+// (field_unit_cost(): in cell visits, one visit ~ one heap operation).
+template <class C, class = void>
+struct FieldUnitCost {
+  static double get(const C& /*c*/) noexcept { return 1.0; }
+};
+template <class C>
+struct FieldUnitCost<C, std::void_t<decltype(std::declval<const C&>().field_unit_cost())>> {
+  static double get(const C& c) noexcept { return static_cast<double>(c.field_unit_cost()); }
+};
+}  // namespace planner_detail
+
 template <int kDim, class Cost = LengthCost<kDim>, bool kLattice = false>
 class GridPlanner {
  public:
@@ -57,12 +97,18 @@ class GridPlanner {
   using Search = DStarLite<Graph>;
   using CostParams = typename Cost::Params;
   static constexpr int kNoHeading = Graph::kNoHeading;
+  static constexpr bool kQueuedField = planner_detail::QueuedField<Cost>::value;
 
   struct Stats {
     SearchStats search;
     std::uint32_t path_length = 0;  ///< cells in the current path
     std::uint32_t path_capacity = 0;
-    std::uint32_t replans = 0;  ///< consistent results after a change
+    std::uint32_t replans = 0;           ///< consistent results after a change
+    std::uint32_t recoveries = 0;        ///< sliced restarts after an overflow in a replan
+    std::uint32_t capacity_failures = 0; ///< fresh plans that did not fit
+    std::uint32_t pending_cells = 0;     ///< cells queued for re-derivation
+    std::uint32_t dirty_overflows = 0;   ///< times the queue spilled into a sweep
+    std::uint32_t max_step_work = 0;     ///< largest last_step_work since init
   };
 
   static constexpr std::uint32_t path_capacity_for(const PlannerConfig& cfg) noexcept {
@@ -70,7 +116,6 @@ class GridPlanner {
                                   : default_path_capacity(GridType::storage_cells(cfg.dims));
   }
 
-  /// Arena bytes init() takes for `cfg`.
   /// Search states for `cfg`, or 0 when they would not fit 32-bit indices.
   static constexpr std::uint32_t states_for(const PlannerConfig& cfg) noexcept {
     const std::uint64_t n = Graph::states_for(GridType::storage_cells(cfg.dims));
@@ -85,13 +130,21 @@ class GridPlanner {
     const std::uint32_t q = states / 2U < 4096U ? 4096U : states / 2U;
     return q < states ? q : states;
   }
+  static constexpr std::uint32_t dirty_capacity_for(const PlannerConfig& cfg) noexcept {
+    return default_dirty_capacity(GridType::storage_cells(cfg.dims));
+  }
+  static constexpr std::uint32_t dirty_words_for(const PlannerConfig& cfg) noexcept {
+    return static_cast<std::uint32_t>((GridType::storage_cells(cfg.dims) + 63U) / 64U);
+  }
 
   /// Arena bytes init() takes for `cfg` and the cost parameters.
   static constexpr std::size_t bytes_required(const PlannerConfig& cfg,
                                               const CostParams& params = CostParams{}) noexcept {
     return GridType::bytes_required(cfg.dims) + Cost::bytes_required(cfg.dims, params) +
            Search::bytes_required(states_for(cfg), queue_capacity_for(cfg)) +
-           arena_bytes_for<std::uint32_t>(path_capacity_for(cfg));
+           2U * arena_bytes_for<std::uint32_t>(path_capacity_for(cfg)) +
+           arena_bytes_for<std::uint64_t>(dirty_words_for(cfg)) +
+           arena_bytes_for<std::uint32_t>(dirty_capacity_for(cfg));
   }
 
   GridPlanner() noexcept : graph_(grid_, cost_) {}
@@ -101,6 +154,7 @@ class GridPlanner {
   /// Lays out all storage in `arena` (bytes_required(cfg)); every cell free,
   /// no goal yet. May be called again to start over with another arena.
   /// kInvalidArgument for bad dims, kCapacityExceeded for a short arena.
+  /// O(cells): the one call that is not bounded by a budget.
   [[nodiscard]] Status init(Arena& arena, const PlannerConfig& cfg,
                             const CostParams& params = CostParams{}) noexcept {
     ready_ = false;
@@ -115,9 +169,34 @@ class GridPlanner {
     stats_ = Stats{};
     stats_.path_capacity = path_capacity_for(cfg);
     path_ = arena.take<std::uint32_t>(stats_.path_capacity);
-    if (path_ == nullptr) return Status::kCapacityExceeded;
+    back_ = arena.take<std::uint32_t>(stats_.path_capacity);
+    dirty_words_ = dirty_words_for(cfg);
+    dirty_ = arena.take<std::uint64_t>(dirty_words_);
+    ring_cap_ = dirty_capacity_for(cfg);
+    ring_ = arena.take<std::uint32_t>(ring_cap_);
+    if (path_ == nullptr || back_ == nullptr || dirty_ == nullptr || ring_ == nullptr) {
+      return Status::kCapacityExceeded;
+    }
+    for (std::uint32_t i = 0; i < dirty_words_; ++i) dirty_[i] = 0;
+    ring_head_ = 0;
+    ring_size_ = 0;
+    sweep_ = false;
+    sweep_again_ = false;
+    sweep_word_ = 0;
+    all_ = false;
+    cur_active_ = false;
+    rederive_on_current_ = cfg.rederive_on_current_change;
+    // one unit of field repair, in ticks (one cell visit ~ one heap operation)
+    const double fu = planner_detail::FieldUnitCost<Cost>::get(cost_) *
+                      static_cast<double>(Search::kPopTicks);
+    field_ticks_ = fu < 1.0 ? 1U : (fu > static_cast<double>(Work::kTicksPerUnit)
+                                        ? Work::kTicksPerUnit
+                                        : static_cast<std::uint64_t>(fu));
     has_goal_ = false;
     has_start_ = false;
+    failed_ = false;
+    path_current_ = false;
+    ext_active_ = false;
     ready_ = true;
     return Status::kOk;
   }
@@ -127,14 +206,17 @@ class GridPlanner {
   const Search& search() const noexcept { return search_; }
   const Graph& graph() const noexcept { return graph_; }
 
-  /// New goal: the search restarts from scratch (O(cells)). kOutOfRange for
-  /// a cell outside the grid (nothing changes).
+  /// New goal: the search restarts from scratch. O(1) here; the restart's
+  /// clearing (O(states)) is sliced into the following step()s. The last
+  /// path stays in path() until the new one is complete. kOutOfRange for a
+  /// cell outside the grid (nothing changes).
   [[nodiscard]] Status set_goal(const Cell& goal) noexcept {
     if (!ready_) return Status::kNotInitialised;
     if (!grid_.in_bounds(goal)) return Status::kOutOfRange;
     goal_ = grid_.index(goal);
     graph_.set_goal(goal_);
     has_goal_ = true;
+    failed_ = false;
     restart();
     return Status::kOk;
   }
@@ -146,21 +228,30 @@ class GridPlanner {
     if (!ready_) return Status::kNotInitialised;
     if (!grid_.in_bounds(start)) return Status::kOutOfRange;
     if (heading < 0 || heading > kNoHeading) return Status::kInvalidArgument;
-    start_cell_ = grid_.index(start);
+    const std::uint32_t cell = grid_.index(start);
+    const std::uint32_t s = graph_.state(cell, kLattice ? heading : kNoHeading);
+    if (has_start_ && s == start_ && cell == start_cell_ && heading == start_heading_plain_) {
+      return Status::kOk;  // nothing moved
+    }
+    start_cell_ = cell;
     start_heading_plain_ = heading;
-    start_ = graph_.state(start_cell_, kLattice ? heading : kNoHeading);
+    start_ = s;
+    invalidate_path();
     if (!has_start_) {
       has_start_ = true;
       if (has_goal_) restart();
-    } else if (live_) {
-      search_.set_start(start_);
+      return Status::kOk;
     }
+    if (live_) {
+      search_.set_start(start_);
+      if (consistent_once_) fresh_ = false;  // a replan from here on
+    }
+    input_changed();
     return Status::kOk;
   }
 
-  /// Blocks or frees one cell. Only the vertices whose edges changed (the
-  /// cell, its neighbours, and the cells whose threat changed, with theirs)
-  /// are re-queued. O(r^dim) field work plus queue operations.
+  /// Blocks or frees one cell. O(1) (3^dim bit marks); the field repair and
+  /// the re-derivation of the affected vertices are queued for step().
   [[nodiscard]] Status set_blocked(const Cell& c, bool blocked) noexcept {
     if (!ready_) return Status::kNotInitialised;
     if (!grid_.in_bounds(c)) return Status::kOutOfRange;
@@ -168,9 +259,13 @@ class GridPlanner {
   }
 
   /// Blocks or frees every cell of the inclusive box [lo, hi], clipped to
-  /// the grid; then re-derives each affected vertex once (the bounding box
-  /// of all changed cells, grown by one cell). kOutOfRange when lo > hi or
-  /// the box misses the grid entirely.
+  /// the grid. O(box cells x 3^dim): sets the grid bits, notes each change
+  /// for the distance field, and marks the cells whose vertices must be
+  /// re-derived (a queue in fixed memory; when it is full, a sliced sweep
+  /// of the dirty bits takes over, so no change is lost). The work itself
+  /// is done by step(). kOutOfRange when lo > hi or the box misses the grid
+  /// entirely. (With a cost policy that has only on_cell_changed, the field
+  /// update runs here, O(box x r^dim).)
   [[nodiscard]] Status set_box(const Cell& lo, const Cell& hi, bool blocked) noexcept {
     if (!ready_) return Status::kNotInitialised;
     if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) return Status::kOutOfRange;
@@ -178,7 +273,7 @@ class GridPlanner {
     const Cell a{max0(lo.x), max0(lo.y), max0(lo.z)};
     const Cell b{min_(hi.x, d.width - 1), min_(hi.y, d.height - 1), min_(hi.z, d.depth - 1)};
     if (a.x > b.x || a.y > b.y || a.z > b.z) return Status::kOutOfRange;
-    Region changed;
+    bool any = false;
     for (std::int32_t z = a.z; z <= b.z; ++z) {
       for (std::int32_t y = a.y; y <= b.y; ++y) {
         for (std::int32_t x = a.x; x <= b.x; ++x) {
@@ -186,26 +281,30 @@ class GridPlanner {
           const std::uint32_t i = grid_.index(c);
           if (grid_.blocked(i) == blocked) continue;
           (void)grid_.set_blocked(c, blocked);
-          changed.add(c);
-          cost_.on_cell_changed(i, blocked, [&](std::uint32_t q) { changed.add(grid_.cell(q)); });
+          any = true;
+          mark_around(i);
+          if constexpr (kQueuedField) {
+            cost_.note_cell_changed(i, blocked);
+          } else {
+            cost_.on_cell_changed(i, blocked, [this](std::uint32_t q) { mark_around(q); });
+          }
         }
       }
     }
-    region_changed(changed);
+    if (any) input_changed();
     return Status::kOk;
   }
 
   /// The costs of moves into or out of storage cell `i` (or passing by its
-  /// corner) may have changed: re-derive the affected vertices.
+  /// corner) may have changed: queue the affected vertices. O(3^dim).
   void cell_changed(std::uint32_t i) noexcept {
-    if (!live_) return;
-    states_changed(i);
-    for (int d = 0; d < GridType::kMoves; ++d) states_changed(grid_.neighbour(i, d));
+    mark_around(i);
+    input_changed();
   }
 
-  /// Sets the current of one cell (per-cell current fields only) and
-  /// re-queues the affected vertices; restarts the search if the stronger
-  /// current weakened the heuristic.
+  /// Sets the current of one cell (per-cell current fields only) and queues
+  /// the affected vertices; restarts the search (sliced) if the stronger
+  /// current weakened the heuristic. O(3^dim).
   template <class Vector>
   [[nodiscard]] Status set_current(const Cell& c, const Vector& w) noexcept {
     if (!ready_) return Status::kNotInitialised;
@@ -221,42 +320,69 @@ class GridPlanner {
   }
 
   /// Replaces a uniform current (cost models with a current field only).
-  /// Every edge changes, so the search restarts (its reset is sliced into
-  /// the following steps). kInvalidArgument for a per-cell field.
+  /// O(moves). A value equal to the stored one after quantisation (mm/s)
+  /// changes nothing. Otherwise every edge changes: the search restarts
+  /// (sliced) when the heuristic scale shrank, and else either restarts or
+  /// re-derives every vertex in a sliced pass (rederive_on_current_change).
+  /// kInvalidArgument for a per-cell field or a bad value.
   template <class Vector>
   [[nodiscard]] Status set_uniform_current(const Vector& w) noexcept {
     if (!ready_) return Status::kNotInitialised;
+    const auto before = cost_.current().at(0U);
+    const double scale = cost_.heuristic_scale();
     const Status st = cost_.set_uniform_current(w);
     if (st != Status::kOk) return st;
-    restart();
+    if (cost_.current().at(0U) == before) return Status::kOk;
+    if (cost_.heuristic_scale() < scale || !rederive_on_current_) {
+      restart();
+      return Status::kOk;
+    }
+    all_ = true;
+    all_next_ = 0;
+    input_changed();
     return Status::kOk;
   }
 
-  /// Forget the search (not the map) and plan from scratch on the next step.
+  /// Forget the search (not the map) and plan from scratch in the next
+  /// steps. O(1); the clearing is sliced into step().
   void restart() noexcept {
+    all_ = false;
+    invalidate_path();
+    failed_ = false;
     if (has_goal_ && has_start_) {
       search_.restart(start_);
       live_ = true;
+      fresh_ = true;
+      consistent_once_ = false;
     }
   }
 
-  /// Runs at most `max_expansions` expansions. kOk: the path is consistent
-  /// and path() holds it; kInProgress: call again; kNoPath, kStartBlocked,
-  /// kGoalBlocked: no path (path() keeps the last one, check the status);
-  /// kCapacityExceeded: the queue or the path buffer is full, the previous
-  /// path is kept; init() with more room to recover.
+  /// Runs at most `max_expansions` expansion-equivalents of work, in this
+  /// order: distance-field repair, re-deriving queued vertices, a pending
+  /// restart's clearing, expansions, path extraction. Unit costs (one unit
+  /// = one expansion, kDegree relaxations): re-deriving one state 1;
+  /// extracting one path cell 1; one queue pop or dirty-queue entry
+  /// 1/kDegree; clearing 16 kDegree states 1; one field-repair unit
+  /// field_unit_cost()/kDegree (at most 1). stats().search.last_step_work
+  /// never exceeds `max_expansions`. O(max_expansions * degree * log queue).
+  /// kOk: the path is consistent and path() holds it; kInProgress: call
+  /// again; kNoPath, kStartBlocked, kGoalBlocked: no path (path() keeps the
+  /// last one, check the status); kCapacityExceeded: a fresh plan does not
+  /// fit the queue or the path buffer (a replan that overflowed restarts by
+  /// itself first); the previous path is kept, and the next change of
+  /// start, goal, map or current tries again.
   [[nodiscard]] Status step(std::uint32_t max_expansions) noexcept {
     if (!ready_) return Status::kNotInitialised;
-    stats_.search.last_step_expansions = 0;  // an early return below does no work
-    if (!has_goal_ || !has_start_) return Status::kInvalidArgument;
-    stats_.search.last_step_expansions = 0;  // the early returns below do no work
-    if (grid_.blocked(start_cell_)) return Status::kStartBlocked;
-    if (grid_.blocked(goal_) || cost_.threat(goal_) == kInfinity) return Status::kGoalBlocked;
-    const Status st = search_.step(max_expansions);
-    stats_.search = search_.stats();
-    if (st != Status::kOk) return st;
-    ++stats_.replans;
-    return extract_path();
+    Work w = Work::units(max_expansions);
+    std::uint32_t expansions = 0;
+    const Status st = run_step(w, expansions);
+    stats_.search.last_step_expansions = expansions;
+    stats_.search.last_step_work = w.used_units();
+    if (stats_.search.last_step_work > stats_.max_step_work) {
+      stats_.max_step_work = stats_.search.last_step_work;
+    }
+    stats_.pending_cells = ring_size_ + (cur_active_ ? 1U : 0U);
+    return st;
   }
 
   /// step() until it is no longer kInProgress.
@@ -264,6 +390,12 @@ class GridPlanner {
     Status st = Status::kInProgress;
     while (st == Status::kInProgress) st = step(0xFFFFFFFFU);
     return st;
+  }
+
+  /// Whether step() has queued work left besides the search itself
+  /// (field repair, re-derivation). O(1).
+  [[nodiscard]] bool changes_pending() const noexcept {
+    return field_pending() || cur_active_ || ring_size_ != 0 || sweep_ || all_;
   }
 
   /// The last consistent path, start to goal inclusive (storage indices).
@@ -281,68 +413,233 @@ class GridPlanner {
 
  private:
   static std::int32_t max0(std::int32_t v) noexcept { return v < 0 ? 0 : v; }
+  static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
 
-  // Bounding box of changed cells.
-  struct Region {
-    Cell lo{0x7FFFFFFF, 0x7FFFFFFF, 0x7FFFFFFF};
-    Cell hi{-1, -1, -1};
-    void add(const Cell& c) noexcept {
-      lo = Cell{min_(lo.x, c.x), min_(lo.y, c.y), min_(lo.z, c.z)};
-      hi = Cell{c.x > hi.x ? c.x : hi.x, c.y > hi.y ? c.y : hi.y, c.z > hi.z ? c.z : hi.z};
-    }
-    bool empty() const noexcept { return hi.x < lo.x; }
-  };
-
-  // Every vertex whose outgoing edges may touch a changed cell lies within
-  // one cell of it: re-derive each of those once.
-  void region_changed(const Region& r) noexcept {
-    if (!live_ || r.empty()) return;
-    const Dims& d = grid_.dims();
-    const std::int32_t z0 = kDim == 2 ? 0 : max0(r.lo.z - 1);
-    const std::int32_t z1 = kDim == 2 ? 0 : min_(r.hi.z + 1, d.depth - 1);
-    for (std::int32_t z = z0; z <= z1; ++z) {
-      for (std::int32_t y = max0(r.lo.y - 1); y <= min_(r.hi.y + 1, d.height - 1); ++y) {
-        for (std::int32_t x = max0(r.lo.x - 1); x <= min_(r.hi.x + 1, d.width - 1); ++x) {
-          states_changed(grid_.index(Cell{x, y, z}));
-        }
-      }
+  bool field_pending() const noexcept {
+    if constexpr (kQueuedField) {
+      return cost_.field_repair_pending();
+    } else {
+      return false;
     }
   }
-  static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
+
+  // Anything the search reads changed: the published path no longer
+  // matches it, and a capacity failure may be worth another try.
+  void input_changed() noexcept {
+    invalidate_path();
+    if (!failed_) return;
+    failed_ = false;
+    if (search_.overflowed()) restart();
+  }
+  void invalidate_path() noexcept {
+    path_current_ = false;
+    ext_active_ = false;
+  }
+
+  // Every vertex whose outgoing edges may touch cell i (moves into it, out
+  // of it, or across its corner) lies within one cell of it.
+  void mark_around(std::uint32_t i) noexcept {
+    mark(i);
+    for (int d = 0; d < GridType::kMoves; ++d) mark(grid_.neighbour(i, d));
+  }
+  void mark(std::uint32_t i) noexcept {
+    std::uint64_t& word = dirty_[i >> 6U];
+    const std::uint64_t bit = 1ULL << (i & 63U);
+    if ((word & bit) != 0U) return;
+    word |= bit;
+    if (ring_size_ < ring_cap_) {
+      std::uint32_t at = ring_head_ + ring_size_;
+      if (at >= ring_cap_) at -= ring_cap_;
+      ring_[at] = i;
+      ++ring_size_;
+      return;
+    }
+    // full: the bit alone records it; a sweep finds it
+    if (!sweep_) {
+      sweep_ = true;
+      sweep_word_ = 0;
+      ++stats_.dirty_overflows;
+    } else if ((i >> 6U) < sweep_word_) {
+      sweep_again_ = true;
+    }
+  }
+
+  static constexpr std::uint64_t kUnit = Work::kTicksPerUnit;
+  static constexpr std::uint64_t kSmall = Search::kPopTicks;  // a bit test, a queue entry
+
+  // Re-derives the states of cur_cell_ from heading cur_h_ on, one unit
+  // each. False when the budget ran out.
+  bool continue_cell(Work& w) noexcept {
+    const bool searching = live_ && !search_.resetting();
+    while (cur_h_ < Graph::kHeadings) {
+      const std::uint64_t cost = searching ? kUnit : kSmall;
+      if (!w.afford(cost)) return false;
+      w.charge(cost);
+      if (searching && search_.state_changed(graph_.state(cur_cell_, cur_h_))) {
+        fresh_ = false;
+        invalidate_path();
+      }
+      ++cur_h_;
+    }
+    cur_active_ = false;
+    return true;
+  }
+  void begin_cell(std::uint32_t i) noexcept {
+    cur_cell_ = i;
+    cur_h_ = 0;
+    cur_active_ = true;
+  }
+
+  // Field repair, then the re-derivation queue, the dirty sweep and the
+  // all-vertices pass. False when the budget ran out first.
+  bool apply_changes(Work& w) noexcept {
+    if constexpr (kQueuedField) {
+      while (cost_.field_repair_pending()) {
+        const std::uint64_t units = w.left / field_ticks_;
+        if (units == 0) return false;
+        const std::uint32_t max_units =
+            units > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(units);
+        const std::uint32_t used =
+            cost_.repair_field(max_units, [this](std::uint32_t q) { mark_around(q); });
+        w.charge(static_cast<std::uint64_t>(used < max_units ? used : max_units) * field_ticks_);
+        if (used == 0) break;  // nothing it could do: do not spin
+      }
+    }
+    for (;;) {
+      if (cur_active_ && !continue_cell(w)) return false;
+      if (ring_size_ != 0) {
+        if (!w.afford(kSmall)) return false;
+        w.charge(kSmall);
+        const std::uint32_t i = ring_[ring_head_];
+        ring_head_ = ring_head_ + 1U == ring_cap_ ? 0U : ring_head_ + 1U;
+        --ring_size_;
+        std::uint64_t& word = dirty_[i >> 6U];
+        const std::uint64_t bit = 1ULL << (i & 63U);
+        if ((word & bit) == 0U) continue;  // a sweep took it
+        word &= ~bit;
+        begin_cell(i);
+        continue;
+      }
+      if (sweep_) {
+        if (sweep_word_ == dirty_words_) {
+          if (!sweep_again_) {
+            sweep_ = false;
+            continue;
+          }
+          sweep_again_ = false;
+          sweep_word_ = 0;
+        }
+        if (!w.afford(kSmall)) return false;
+        w.charge(kSmall);
+        std::uint64_t& word = dirty_[sweep_word_];
+        if (word == 0U) {
+          ++sweep_word_;
+          continue;
+        }
+        const auto b = static_cast<std::uint32_t>(__builtin_ctzll(word));
+        word &= word - 1U;
+        begin_cell(sweep_word_ * 64U + b);
+        continue;
+      }
+      if (all_) {
+        if (all_next_ == grid_.storage_cells()) {
+          all_ = false;
+          continue;
+        }
+        begin_cell(all_next_++);
+        continue;
+      }
+      return true;
+    }
+  }
+
+  Status run_step(Work& w, std::uint32_t& expansions) noexcept {
+    if (!apply_changes(w)) return Status::kInProgress;
+    if (!has_goal_ || !has_start_) return Status::kInvalidArgument;
+    if (grid_.blocked(start_cell_)) return Status::kStartBlocked;
+    if (grid_.blocked(goal_) || cost_.threat(goal_) == kInfinity) return Status::kGoalBlocked;
+    for (;;) {
+      if (failed_) return Status::kCapacityExceeded;
+      if (path_current_) return last_result_;
+      if (!ext_active_) {
+        const Status st = search_.run(w);
+        const std::uint32_t work = stats_.search.last_step_work;
+        expansions += search_.stats().last_step_expansions;
+        stats_.search = search_.stats();
+        stats_.search.last_step_work = work;
+        if (st == Status::kCapacityExceeded) {
+          if (!fresh_) {
+            recover();
+            continue;
+          }
+          failed_ = true;
+          ++stats_.capacity_failures;
+          return st;
+        }
+        if (st != Status::kOk) return st;
+        consistent_once_ = true;
+        ext_active_ = true;
+        ext_n_ = 0;
+        ext_s_ = start_;
+        ext_heading_ = kLattice ? graph_.heading_of(start_) : start_heading_plain_;
+      }
+      Status out = Status::kOk;
+      if (!continue_extract(w, out)) return Status::kInProgress;
+      ext_active_ = false;
+      if (out == Status::kCapacityExceeded) {
+        if (!fresh_) {
+          recover();
+          continue;
+        }
+        failed_ = true;
+        ++stats_.capacity_failures;
+        return out;
+      }
+      if (out == Status::kOk) ++stats_.replans;
+      path_current_ = true;
+      last_result_ = out;
+      return out;
+    }
+  }
+
+  void recover() noexcept {
+    ++stats_.recoveries;
+    restart();
+  }
 
   // Follows argmin c(s,t) + g(t) from the start (in greedy steering mode,
   // argmin c + g + T among successors with a smaller g, the paper's eq. 6;
-  // the g condition rules out cycles). Two passes so that a path that does
-  // not fit leaves the previous one intact; each pass is bounded by the path
-  // capacity, so a broken state can never loop forever.
-  Status extract_path() noexcept {
+  // the g condition rules out cycles), one unit per cell, into the back
+  // buffer; the buffers swap when the goal is reached, so a path that does
+  // not fit leaves the previous one intact. Bounded by the path capacity,
+  // so a broken state can never loop forever. False: budget ran out.
+  bool continue_extract(Work& w, Status& out) noexcept {
     const std::uint32_t cap = stats_.path_capacity;
-    std::uint32_t n = 0;
-    std::uint32_t s = start_;
-    int heading = graph_.heading_of(start_);
-    if (!kLattice) heading = start_heading_plain_;
     for (;;) {
-      if (n == cap) return Status::kCapacityExceeded;
-      ++n;
-      if (graph_.is_goal(s)) break;
-      int move = 0;
-      const std::uint32_t t = next_on_path(s, heading, move);
-      if (t == Search::kNone) return Status::kNoPath;
-      s = t;
-      heading = move;
-    }
-    s = start_;
-    heading = kLattice ? graph_.heading_of(start_) : start_heading_plain_;
-    for (std::uint32_t k = 0; k < n; ++k) {
-      path_[k] = s;
-      int move = 0;
-      if (k + 1 < n) {
-        s = next_on_path(s, heading, move);
-        heading = move;
+      if (ext_n_ == cap) {
+        out = Status::kCapacityExceeded;
+        return true;
       }
+      if (!w.afford(kUnit)) return false;
+      w.charge(kUnit);
+      back_[ext_n_++] = ext_s_;
+      if (graph_.is_goal(ext_s_)) {
+        std::uint32_t* t = path_;
+        path_ = back_;
+        back_ = t;
+        stats_.path_length = ext_n_;
+        out = Status::kOk;
+        return true;
+      }
+      int move = 0;
+      const std::uint32_t next = next_on_path(ext_s_, ext_heading_, move);
+      if (next == Search::kNone) {
+        out = Status::kNoPath;
+        return true;
+      }
+      ext_s_ = next;
+      ext_heading_ = move;
     }
-    stats_.path_length = n;
-    return Status::kOk;
   }
 
   std::uint32_t next_on_path(std::uint32_t s, int heading, int& move) const noexcept {
@@ -364,23 +661,48 @@ class GridPlanner {
     return best;
   }
 
-  void states_changed(std::uint32_t cell) noexcept {
-    for (int h = 0; h < Graph::kHeadings; ++h) search_.state_changed(graph_.state(cell, h));
-  }
-
   GridType grid_;
   Cost cost_{};
   Graph graph_;
   Search search_;
-  std::uint32_t* path_ = nullptr;
-  std::uint32_t start_ = 0;       ///< search state of the vehicle
-  std::uint32_t start_cell_ = 0;  ///< its storage cell
+  std::uint32_t* path_ = nullptr;  ///< the published path
+  std::uint32_t* back_ = nullptr;  ///< the one being extracted
+  std::uint32_t start_ = 0;        ///< search state of the vehicle
+  std::uint32_t start_cell_ = 0;   ///< its storage cell
   int start_heading_plain_ = kNoHeading;
   bool live_ = false;  ///< search seeded (goal and start known)
   std::uint32_t goal_ = 0;
   bool has_start_ = false;
   bool has_goal_ = false;
   bool ready_ = false;
+  // recovery
+  bool fresh_ = false;            ///< no change re-derived since the restart
+  bool consistent_once_ = false;  ///< the search has been consistent since it
+  bool failed_ = false;           ///< a fresh plan did not fit; waits for a change
+  // path extraction
+  bool path_current_ = false;  ///< path_/last_result_ match the search
+  bool ext_active_ = false;
+  Status last_result_ = Status::kInProgress;
+  std::uint32_t ext_n_ = 0;
+  std::uint32_t ext_s_ = 0;
+  int ext_heading_ = kNoHeading;
+  // re-derivation queue: dirty bit per cell, FIFO of cells, sweep on overflow
+  std::uint64_t* dirty_ = nullptr;
+  std::uint32_t dirty_words_ = 0;
+  std::uint32_t* ring_ = nullptr;
+  std::uint32_t ring_cap_ = 0;
+  std::uint32_t ring_head_ = 0;
+  std::uint32_t ring_size_ = 0;
+  bool sweep_ = false;
+  bool sweep_again_ = false;
+  std::uint32_t sweep_word_ = 0;
+  bool all_ = false;  ///< re-derive every cell (uniform current change)
+  std::uint32_t all_next_ = 0;
+  bool cur_active_ = false;
+  std::uint32_t cur_cell_ = 0;
+  int cur_h_ = 0;
+  bool rederive_on_current_ = false;
+  std::uint64_t field_ticks_ = 1;
   Stats stats_;
 };
 
