@@ -17,7 +17,8 @@
 //   bool field_repair_pending() const;                             // O(1)
 //   template <class F> std::uint32_t repair_field(std::uint32_t max_units, F&& f);
 //       at most max_units units of derived-field repair, f(q) for each cell
-//       whose edges into it changed; returns the units used.
+//       whose edges into it changed; returns the units used;
+//   kFieldReadsPerUnit: neighbour reads one repair unit costs.
 #pragma once
 
 #include <cstdint>
@@ -53,6 +54,7 @@ struct LengthCost {
   std::uint32_t repair_field(std::uint32_t /*max_units*/, F&& /*changed*/) noexcept {
     return 0;
   }
+  static constexpr std::uint32_t kFieldReadsPerUnit = 1;
   double edge(std::uint32_t /*from*/, std::uint32_t /*to*/, int move) const noexcept {
     return Moves<kDim>::move(move).length;
   }

@@ -77,15 +77,14 @@ struct QueuedField : std::false_type {};
 template <class C>
 struct QueuedField<C, std::void_t<decltype(std::declval<const C&>().field_repair_pending())>>
     : std::true_type {};
-// The cost of one unit of field repair in Work ticks, if the policy says
-// (field_unit_cost(): in cell visits, one visit ~ one heap operation).
+// Neighbour reads one unit of field repair costs, if the policy says.
 template <class C, class = void>
-struct FieldUnitCost {
-  static double get(const C& /*c*/) noexcept { return 1.0; }
+struct FieldReads {
+  static constexpr std::uint32_t value = 1;
 };
 template <class C>
-struct FieldUnitCost<C, std::void_t<decltype(std::declval<const C&>().field_unit_cost())>> {
-  static double get(const C& c) noexcept { return static_cast<double>(c.field_unit_cost()); }
+struct FieldReads<C, std::void_t<decltype(C::kFieldReadsPerUnit)>> {
+  static constexpr std::uint32_t value = C::kFieldReadsPerUnit;
 };
 }  // namespace planner_detail
 
@@ -186,12 +185,11 @@ class GridPlanner {
     all_ = false;
     cur_active_ = false;
     rederive_on_current_ = cfg.rederive_on_current_change;
-    // one unit of field repair, in ticks (one cell visit ~ one heap operation)
-    const double fu = planner_detail::FieldUnitCost<Cost>::get(cost_) *
-                      static_cast<double>(Search::kPopTicks);
-    field_ticks_ = fu < 1.0 ? 1U : (fu > static_cast<double>(Work::kTicksPerUnit)
-                                        ? Work::kTicksPerUnit
-                                        : static_cast<std::uint64_t>(fu));
+    // one unit of field repair, in ticks: kFieldReadsPerUnit neighbour
+    // reads, against the kMoves successor evaluations of one unit
+    field_ticks_ = static_cast<std::uint64_t>(planner_detail::FieldReads<Cost>::value) *
+                   Work::kTicksPerUnit / GridType::kMoves;
+    if (field_ticks_ == 0) field_ticks_ = 1;
     has_goal_ = false;
     has_start_ = false;
     failed_ = false;
@@ -363,7 +361,7 @@ class GridPlanner {
   /// = one expansion, kDegree relaxations): re-deriving one state 1;
   /// extracting one path cell 1; one queue pop or dirty-queue entry
   /// 1/kDegree; clearing 16 kDegree states 1; one field-repair unit
-  /// field_unit_cost()/kDegree (at most 1). stats().search.last_step_work
+  /// kFieldReadsPerUnit/kMoves. stats().search.last_step_work
   /// never exceeds `max_expansions`. O(max_expansions * degree * log queue).
   /// kOk: the path is consistent and path() holds it; kInProgress: call
   /// again; kNoPath, kStartBlocked, kGoalBlocked: no path (path() keeps the
