@@ -5,6 +5,7 @@
 // node's public calls and NodeConfig fields that the old node also had.
 #include <auvplan/node/planner_node.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -197,37 +198,47 @@ TEST(NodeRealtime, StalenessUsesTheReceiveTimestamps) {
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
 }
 
-// Old node: every changed cell cost a fixed 64 units whatever r_max and
-// the dimension, so a big r_max (whose change re-derives (2 r_max + 3)^dim
-// vertices) got as many changes per tick as r_max 1.
-TEST(NodeRealtime, CellChangeCostGrowsWithRmaxAndDimension) {
-  auto ticks_for_box = [](double r_max, bool three_d) {
+// Edge-cost evaluations, counted: the real work of a change (re-deriving
+// the vertices around it) and of a search.
+std::uint64_t g_edges = 0;
+template <int kDim>
+struct CountingCost : CostModel<kDim> {
+  double edge(std::uint32_t from, std::uint32_t to, int d) const noexcept {
+    ++g_edges;
+    return CostModel<kDim>::edge(from, to, d);
+  }
+};
+
+// Old node: every changed cell cost a fixed 64 units whatever r_max and the
+// dimension, and 16 changes went into each tick, each re-deriving the
+// (2 r_max + 3)^3 vertices around it at once: at r_max 4 in 3D, ~0.5 M edge
+// costs in a tick whose budget is 2000 expansions (~52 k edges). The tick's
+// real work must follow its budget (measured: <= 50 k edge costs per tick
+// at r_max 1, 4 and 8; the old node 35 k, 191 k and 739 k).
+TEST(NodeRealtime, TickWorkFollowsTheBudgetWhateverRmax) {
+  using Counted = GridPlanner<3, CountingCost<3>, false>;
+  for (const double r_max : {1.0, 4.0, 8.0}) {
     CostParams cp;
     cp.c = 0.5;
     cp.r_max = r_max;
-    int ticks = 0;
-    if (three_d) {
-      Rig<Planner3> r(Dims{24, 24, 8}, NodeConfig{}, cp);
-      r.obstacle({4, 4, 2}, {11, 11, 5});  // 256 cells
-      do {
-        r.tick();
-        ++ticks;
-      } while ((r.node->box_in_progress() || r.node->queued_events() != 0U) && ticks < 100000);
-    } else {
-      Rig<Planner2> r(Dims{64, 64, 1}, NodeConfig{}, cp);
-      r.obstacle({4, 4, 0}, {19, 19, 0});  // 256 cells
-      do {
-        r.tick();
-        ++ticks;
-      } while ((r.node->box_in_progress() || r.node->queued_events() != 0U) && ticks < 100000);
+    Rig<Counted> r(Dims{32, 32, 12}, NodeConfig{}, cp);
+    r.goal({29, 29, 6});
+    r.position({2, 2, 6});
+    ASSERT_GT(r.ticks_to_path_valid({2, 2, 6}, 5000), 0);
+    r.obstacle({12, 12, 2}, {19, 15, 9});  // 256 cells on the way
+    std::uint64_t worst = 0;
+    for (int i = 0; i < 3000; ++i) {
+      if (i % 10 == 0) r.position({2, 2, 6});
+      const std::uint64_t before = g_edges;
+      r.tick();
+      worst = std::max(worst, g_edges - before);
+      if (i > 10 && r.node->state() == PlannerState::kPathValid && !r.node->box_in_progress())
+        break;
     }
-    return ticks;
-  };
-  const int small_3d = ticks_for_box(1.0, true);
-  const int big_3d = ticks_for_box(4.0, true);
-  const int big_2d = ticks_for_box(4.0, false);
-  EXPECT_GT(big_3d, small_3d) << "r_max 4 costs as much per change as r_max 1";
-  EXPECT_GT(big_3d, big_2d) << "a 3D change costs as much as a 2D one";
+    EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+    const std::uint64_t budget_edges = 2000U * 26U;
+    EXPECT_LE(worst, 2U * budget_edges) << "r_max " << r_max << ": " << worst << " edge costs";
+  }
 }
 
 }  // namespace

@@ -794,8 +794,9 @@ TEST(PlannerNodeSlots, ClearIsSlicedUnderTheBudget) {
   EXPECT_EQ(r.planner.grid().at(Cell{30, 3, 0}), Occupancy::kBlocked) << "static wall freed";
 }
 
-// The budget: each tick's planner step gets what the node's own work left,
-// and cell changes stop when the budget is spent.
+// The budget: each tick's planner step gets what the node's own work left;
+// the node's charges never pass the budget except by the tick's first
+// change (progress), and the planner's own count of its work agrees.
 TEST(PlannerNodeSlots, OneBudgetForChangesAndSearch) {
   NodeConfig cfg;
   cfg.max_expansions_per_tick = 300;
@@ -807,20 +808,21 @@ TEST(PlannerNodeSlots, OneBudgetForChangesAndSearch) {
   r.position({2, 2, 4});
   const WorkCosts wc = r.node->costs();
   EXPECT_EQ(wc.per_expansion, 26U);
-  EXPECT_EQ(wc.per_cell_change, 125U + 343U * 26U);  // (2r+1)^3 + (2r+3)^3 * 1 * 26
+  if (Planner3::kQueuedField) {
+    EXPECT_EQ(wc.per_cell_change, 27U);  // 3^3 marks; the repair is paid in step()
+  } else {
+    EXPECT_EQ(wc.per_cell_change, 125U + 343U * 26U);  // (2r+1)^3 + (2r+3)^3 * 1 * 26
+  }
   r.obstacle({8, 8, 0}, {9, 9, 7});
-  std::uint64_t changed = 0;
-  std::uint64_t expansions = 0;
+  const std::uint64_t units = 300U * 26U;
+  std::uint64_t charged = 0;
   for (int i = 0; i < 400; ++i) {
     if (i % 10 == 0) r.position({2, 2, 4});
     r.tick();
-    const std::uint64_t c = r.node->stats().cells_changed - changed;
-    const std::uint64_t e = r.node->stats().expansions - expansions;
-    changed = r.node->stats().cells_changed;
-    expansions = r.node->stats().expansions;
-    const std::uint64_t units = 300U * 26U;
-    EXPECT_LE(c, units / wc.per_cell_change > 1U ? units / wc.per_cell_change : 1U);
-    EXPECT_LE(e * wc.per_expansion + (c > 1U ? (c - 1U) * wc.per_cell_change : 0U), units + 26U);
+    const std::uint64_t c = r.node->stats().work_units - charged;
+    charged = r.node->stats().work_units;
+    EXPECT_LE(c, units + wc.per_cell_change) << "tick " << i;
+    EXPECT_LE(r.planner.stats().search.last_step_work, 300U) << "tick " << i;
   }
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
 }

@@ -295,6 +295,9 @@ TEST(NodeFaults, EventQueueFullDropsAndRecovers) {
   EXPECT_TRUE(r.node->box_in_progress());
   for (int i = 0; i < 20000 && (r.node->queued_events() != 0U || r.node->box_in_progress()); ++i)
     tick_with_position(r, 1);
+  // one expansion-equivalent per tick: the planner's repair takes a while
+  for (int i = 0; i < 200000 && r.node->state() != PlannerState::kPathValid; ++i)
+    tick_with_position(r, 1);
   tick_with_position(r, 200);
   EXPECT_EQ(alloc.count(), 0U);
   EXPECT_EQ(alloc.deallocations(), 0U);

@@ -46,6 +46,14 @@ template <class P>
 struct HasThreat<P, std::void_t<decltype(std::declval<const P&>().cost().params().r_max)>>
     : std::true_type {};
 
+/// Whether set_box / set_current only queue their work for step(n) (the
+/// planner's kQueuedField), so that step's budget pays for it.
+template <class P, class = void>
+struct DefersChanges : std::false_type {};
+template <class P>
+struct DefersChanges<P, std::void_t<decltype(P::kQueuedField)>>
+    : std::integral_constant<bool, P::kQueuedField> {};
+
 }  // namespace detail
 
 /// kQueueCapacity: obstacle reports waiting (the FIFO; positions, goals,
@@ -76,9 +84,11 @@ class PlannerNode {
 
   /// Work units per operation for this planner (docs/realtime.md). With
   /// R = ceil(r_max) (0 without a threat term), H headings per cell and M
-  /// moves: an expansion M; a cell change (2R+1)^dim field cells plus
-  /// (2R+3)^dim * H re-derived states of M edges each; a per-cell current
-  /// (M+1) * H * M. O(1).
+  /// moves: an expansion M. A planner that queues its change work for
+  /// step(n) (DefersChanges): a cell change or a per-cell current 3^dim
+  /// marks, the rest is paid inside step(n). Otherwise the work happens in
+  /// the call: a cell change (2R+1)^dim field cells plus (2R+3)^dim * H
+  /// re-derived states of M edges each; a per-cell current (M+1) * H * M. O(1).
   [[nodiscard]] static WorkCosts work_costs(const Planner& planner) noexcept {
     std::uint32_t r = 0;
     if constexpr (detail::HasThreat<Planner>::value) {
@@ -92,9 +102,14 @@ class PlannerNode {
     const auto pow_dim = [](std::uint32_t side) { return kDim == 2 ? side * side : side * side * side; };
     WorkCosts c;
     c.per_expansion = moves;
-    c.per_cell_change = pow_dim(2U * r + 1U) + pow_dim(2U * r + 3U) * headings * moves;
-    c.per_current_cell = (moves + 1U) * headings * moves;
     c.per_restart = moves;
+    if constexpr (detail::DefersChanges<Planner>::value) {
+      c.per_cell_change = pow_dim(3U);
+      c.per_current_cell = pow_dim(3U);
+    } else {
+      c.per_cell_change = pow_dim(2U * r + 1U) + pow_dim(2U * r + 3U) * headings * moves;
+      c.per_current_cell = (moves + 1U) * headings * moves;
+    }
     return c;
   }
 
