@@ -134,8 +134,8 @@ NodeCore::NodeCore(hal::CanBus& bus, const hal::Clock& clock, hal::LogSink& log,
 }
 
 std::size_t NodeCore::bytes_required(const Dims& d) noexcept {
-  const std::size_t cells = static_cast<std::size_t>(d.width) *
-                            static_cast<std::size_t>(d.height) * static_cast<std::size_t>(d.depth);
+  const std::size_t cells = static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height) *
+                            static_cast<std::size_t>(d.depth);
   return arena_bytes_for<std::uint64_t>(cells / 64U + 1U);
 }
 
@@ -546,7 +546,9 @@ void NodeCore::apply_slots(std::uint64_t now) noexcept {
     replan_pending_ = false;
     ++stats_.events_applied;
     (void)charge(costs_.per_restart);
+    const std::uint64_t t0 = now_ns();
     ops_.restart(ops_.ctx);
+    timed_call_end(t0);
     needs_step_ = true;
     force_publish_ = true;
     log_.write(hal::LogLevel::kInfo, "node: replan from scratch");
@@ -577,7 +579,10 @@ void NodeCore::apply_position(const Cell& c, int dx, int dy, int dz) noexcept {
     return;
   }
   (void)charge(1);
-  if (ops_.set_start(ops_.ctx, c, dx, dy, dz) != Status::kOk) {
+  const std::uint64_t t0 = now_ns();
+  const Status st = ops_.set_start(ops_.ctx, c, dx, dy, dz);
+  timed_call_end(t0);
+  if (st != Status::kOk) {
     ++stats_.unsupported;
     return;
   }
@@ -772,8 +777,9 @@ void NodeCore::consider_publishing() noexcept {
   plan_id_ = static_cast<std::uint16_t>(plan_id_ == 0xFFFFU ? 1U : plan_id_ + 1U);
   ++stats_.plans_published;
   restart_publication();
-  log_line(hal::LogLevel::kInfo,
-           LogLine().str("node: plan ").num(plan_id_).str(", ").num(n).str(" cells, to ").cell(goal_));
+  log_line(
+      hal::LogLevel::kInfo,
+      LogLine().str("node: plan ").num(plan_id_).str(", ").num(n).str(" cells, to ").cell(goal_));
 }
 
 void NodeCore::restart_publication() noexcept {

@@ -679,7 +679,6 @@ TEST(PlannerNode, PathLongerThanTheNodeCapacityIsReported) {
   EXPECT_EQ(small.plan_id(), 0U);
 }
 
-
 // ---- slots, FIFO, budget, clear, currents (node_core.h) ------------------------
 
 namespace slots {
@@ -723,9 +722,9 @@ TEST(PlannerNodeSlots, OverflowClearsNeverFreeUnreportedCells) {
   r.obstacle({0, 0, 0}, {19, 9, 0});  // 200 cells: long enough
   r.obstacle({0, 15, 0}, {0, 15, 0});
   r.obstacle({5, 15, 0}, {5, 15, 0});
-  r.obstacle({10, 15, 0}, {10, 15, 0});  // FIFO: 1 popped + 3 queued; now full
-  r.obstacle({0, 15, 0}, {0, 15, 0}, false);  // overflow clear box
-  r.obstacle({0, 15, 0}, {0, 15, 0}, false);  // the same box: merged
+  r.obstacle({10, 15, 0}, {10, 15, 0});         // FIFO: 1 popped + 3 queued; now full
+  r.obstacle({0, 15, 0}, {0, 15, 0}, false);    // overflow clear box
+  r.obstacle({0, 15, 0}, {0, 15, 0}, false);    // the same box: merged
   r.obstacle({10, 15, 0}, {10, 15, 0}, false);  // a gap between: dropped
   r.obstacle({5, 15, 0}, {5, 16, 0}, true);     // appear overflow
   r.tick();
@@ -767,7 +766,7 @@ TEST(PlannerNodeSlots, ClearIsSlicedUnderTheBudget) {
   for (int i = 0; i < 40; ++i) r.obstacle({i, 40, 0}, {i, 40 + i % 7, 0});  // > kRecordBoxes
   r.obstacle({25, 0, 0}, {35, 5, 0});  // over the static wall too
   for (int i = 0; i < 5000 && (r.bus.rx_pending() != 0U || r.node->box_in_progress() ||
-                              r.node->queued_events() != 0U);
+                               r.node->queued_events() != 0U);
        ++i) {
     r.tick();
   }
@@ -789,7 +788,8 @@ TEST(PlannerNodeSlots, ClearIsSlicedUnderTheBudget) {
     changed = r.node->stats().cells_changed;
   } while (r.node->clear_in_progress() && ticks < 100000);
   EXPECT_GT(ticks, 1);
-  for (int i = 0; i < 40; ++i) EXPECT_EQ(r.planner.grid().at(Cell{i, 40 + i % 7, 0}), Occupancy::kFree);
+  for (int i = 0; i < 40; ++i)
+    EXPECT_EQ(r.planner.grid().at(Cell{i, 40 + i % 7, 0}), Occupancy::kFree);
   EXPECT_EQ(r.planner.grid().at(Cell{25, 0, 0}), Occupancy::kFree);
   EXPECT_EQ(r.planner.grid().at(Cell{30, 3, 0}), Occupancy::kBlocked) << "static wall freed";
 }

@@ -118,7 +118,9 @@ Summary summarise(std::vector<double> us, std::uint32_t max_call_us) {
   Summary s;
   if (us.empty()) return s;
   std::sort(us.begin(), us.end());
-  auto pct = [&](double p) { return us[static_cast<std::size_t>(p * static_cast<double>(us.size() - 1))]; };
+  auto pct = [&](double p) {
+    return us[static_cast<std::size_t>(p * static_cast<double>(us.size() - 1))];
+  };
   s.p50 = pct(0.50);
   s.p99 = pct(0.99);
   s.max = us.back();
@@ -156,7 +158,9 @@ struct AdvRig {
     hal::CanFrame f;
     if (encode(msg, f) == EncodeStatus::kOk) (void)bus.inject(f);
   }
-  void position() { send(VehiclePositionMsg{cc(start), 0, 0, 0, 0}, MessageKind::kVehiclePosition); }
+  void position() {
+    send(VehiclePositionMsg{cc(start), 0, 0, 0, 0}, MessageKind::kVehiclePosition);
+  }
   void goal(const Cell& g) { send(GoalMsg{cc(g), 0}, MessageKind::kGoal); }
   void uniform(float u, float v) {
     CurrentMeasurementMsg m;
@@ -168,7 +172,8 @@ struct AdvRig {
   void box(const Cell& lo, int side, bool appear) {
     ObstacleReportMsg o;
     o.min = cc(lo);
-    o.max = cc(Cell{std::min(lo.x + side - 1, dims.width - 1), std::min(lo.y + side - 1, dims.height - 1),
+    o.max = cc(Cell{std::min(lo.x + side - 1, dims.width - 1),
+                    std::min(lo.y + side - 1, dims.height - 1),
                     kDim == 3 ? std::min(lo.z + side - 1, dims.depth - 1) : 0});
     o.action = appear ? ObstacleAction::kAppear : ObstacleAction::kClear;
     send(o, MessageKind::kObstacleReport);
@@ -212,9 +217,17 @@ struct AdvRig {
   unsigned counters[kMessageKindCount] = {};
 };
 
-enum class Scenario { kIsolated, kBoxFlood, kGoalEveryTick, kCurrentSame, kCurrentChanging, kClear, kFullRx };
-constexpr Scenario kScenarios[] = {Scenario::kIsolated,      Scenario::kBoxFlood,
-                                   Scenario::kGoalEveryTick, Scenario::kCurrentSame,
+enum class Scenario {
+  kIsolated,
+  kBoxFlood,
+  kGoalEveryTick,
+  kCurrentSame,
+  kCurrentChanging,
+  kClear,
+  kFullRx
+};
+constexpr Scenario kScenarios[] = {Scenario::kIsolated,        Scenario::kBoxFlood,
+                                   Scenario::kGoalEveryTick,   Scenario::kCurrentSame,
                                    Scenario::kCurrentChanging, Scenario::kClear,
                                    Scenario::kFullRx};
 const char* scenario_name(Scenario s) {
@@ -294,7 +307,8 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
           break;
         case Scenario::kCurrentChanging:
           while (r.bus.pending() < rx)
-            r.uniform(static_cast<float>(rng.below(60)) * 0.01F, static_cast<float>(rng.below(60)) * 0.01F);
+            r.uniform(static_cast<float>(rng.below(60)) * 0.01F,
+                      static_cast<float>(rng.below(60)) * 0.01F);
           break;
         case Scenario::kClear:
           if (t % 10 == 9) {
@@ -306,10 +320,14 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
         case Scenario::kFullRx:
           while (r.bus.pending() < rx) {
             const int k = rng.below(6);
-            if (k == 0) r.box(r.random_cell(rng, 2), 2, rng.below(2) == 0);
-            else if (k == 1) r.position();
-            else if (k == 2) r.uniform(static_cast<float>(rng.below(60)) * 0.01F, v0);
-            else if (k == 3) r.goal(rng.below(2) == 0 ? r.goal_a : r.goal_b);
+            if (k == 0)
+              r.box(r.random_cell(rng, 2), 2, rng.below(2) == 0);
+            else if (k == 1)
+              r.position();
+            else if (k == 2)
+              r.uniform(static_cast<float>(rng.below(60)) * 0.01F, v0);
+            else if (k == 3)
+              r.goal(rng.below(2) == 0 ? r.goal_a : r.goal_b);
             else {
               hal::CanFrame f;
               f.id = k == 4 ? message_id(MessageKind::kObstacleReport) : 0x0CF00400U;
@@ -333,12 +351,14 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
     Summary s = summarise(us, r.node->stats().max_call_us);
     s.max_own = max_own;
     const NodeStats& after = r.node->stats();
-    std::printf("  %-28s %10.1f %10.1f %10.1f %12u %10.1f   %llu changed, %u coalesced, %u dropped, %u plans\n",
-                scenario_name(sc), s.p50, s.p99, s.max, s.max_call_us, s.max_own,
-                static_cast<unsigned long long>(after.cells_changed - before.cells_changed),
-                after.obstacles_coalesced - before.obstacles_coalesced,
-                after.obstacles_dropped - before.obstacles_dropped,
-                after.plans_published - before.plans_published);
+    std::printf(
+        "  %-28s %10.1f %10.1f %10.1f %12u %10.1f   %llu changed, %u coalesced, %u dropped, %u "
+        "plans\n",
+        scenario_name(sc), s.p50, s.p99, s.max, s.max_call_us, s.max_own,
+        static_cast<unsigned long long>(after.cells_changed - before.cells_changed),
+        after.obstacles_coalesced - before.obstacles_coalesced,
+        after.obstacles_dropped - before.obstacles_dropped,
+        after.plans_published - before.plans_published);
     worst.max_own = std::max(worst.max_own, s.max_own);
     worst.max = std::max(worst.max, s.max);
     worst.p99 = std::max(worst.p99, s.p99);
@@ -351,7 +371,8 @@ int adversarial_main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     std::uint32_t r = 0;
     if (std::strcmp(argv[i], "--adversarial") == 0) continue;
-    if (arg_u32(i, argc, argv, "--ticks", opt.ticks) || arg_u32(i, argc, argv, "--seed", opt.seed) ||
+    if (arg_u32(i, argc, argv, "--ticks", opt.ticks) ||
+        arg_u32(i, argc, argv, "--seed", opt.seed) ||
         arg_u32(i, argc, argv, "--max-expansions", opt.node.max_expansions_per_tick) ||
         arg_u32(i, argc, argv, "--max-rx", opt.node.max_rx_frames_per_tick)) {
       continue;
@@ -390,15 +411,21 @@ int adversarial_main(int argc, char** argv) {
   const Dims d2{256, 256, 1};
   const Dims d3{128, 128, 32};
   const Dims d3_lattice{64, 64, 16};
-  if (want("plain", 2)) run_mode<GridPlanner<2, CostModel<2>, false>>("plain", d2, plain, opt, worst);
-  if (want("greedy", 2)) run_mode<GridPlanner<2, CostModel<2>, false>>("greedy", d2, greedy, opt, worst);
-  if (want("lattice", 2)) run_mode<GridPlanner<2, CostModel<2>, true>>("lattice", d2, lattice, opt, worst);
-  if (want("plain", 3)) run_mode<GridPlanner<3, CostModel<3>, false>>("plain", d3, plain, opt, worst);
-  if (want("greedy", 3)) run_mode<GridPlanner<3, CostModel<3>, false>>("greedy", d3, greedy, opt, worst);
+  if (want("plain", 2))
+    run_mode<GridPlanner<2, CostModel<2>, false>>("plain", d2, plain, opt, worst);
+  if (want("greedy", 2))
+    run_mode<GridPlanner<2, CostModel<2>, false>>("greedy", d2, greedy, opt, worst);
+  if (want("lattice", 2))
+    run_mode<GridPlanner<2, CostModel<2>, true>>("lattice", d2, lattice, opt, worst);
+  if (want("plain", 3))
+    run_mode<GridPlanner<3, CostModel<3>, false>>("plain", d3, plain, opt, worst);
+  if (want("greedy", 3))
+    run_mode<GridPlanner<3, CostModel<3>, false>>("greedy", d3, greedy, opt, worst);
   if (want("lattice", 3))
     run_mode<GridPlanner<3, CostModel<3>, true>>("lattice", d3_lattice, lattice, opt, worst);
   std::printf(
-      "\nworst over all: max tick %.1f us, p99 %.1f us, max single planner call %u us, max node-own "
+      "\nworst over all: max tick %.1f us, p99 %.1f us, max single planner call %u us, max "
+      "node-own "
       "part of a tick %.1f us\n",
       worst.max, worst.p99, worst.max_call_us, worst.max_own);
   return 0;

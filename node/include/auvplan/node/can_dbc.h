@@ -188,7 +188,9 @@ inline constexpr std::uint32_t kDiagnosticsDropsId = 0x18A00024U;
 inline constexpr std::uint8_t kDiagnosticsDropsDlc = 8U;
 /// Bits covered by a signal; every other bit is reserved and must be 0.
 inline constexpr std::uint64_t kDiagnosticsDropsUsedBits = 0xFFFFFFFFFFFFFFFFULL;
-/// Valid frames not acted on (unknown ID, event queue full), mod 2^20. [frames]
+/// Valid frames not acted on as sent: unknown ID, an obstacle report that found the FIFO full
+/// (coalesced into a box or dropped), a per-cell current for a new cell with its table full; mod
+/// 2^20. [frames]
 inline constexpr SignalSpec kDiagnosticsDropsFramesDropped{0U, 20U, false, 1.0, 0.0, 0LL, 1048575LL};
 /// Frames lost by the driver or kernel before the node saw them, mod 2^20. [frames]
 inline constexpr SignalSpec kDiagnosticsDropsRxOverruns{20U, 20U, false, 1.0, 0.0, 0LL, 1048575LL};

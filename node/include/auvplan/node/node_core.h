@@ -42,10 +42,10 @@ struct NodeConfig {
   /// charged first, in units derived at init() from r_max, dimension and
   /// headings; the rest goes to the planner's step(n).
   std::uint32_t max_expansions_per_tick = 2000;
-  std::uint32_t max_tx_frames_per_tick = 32;        ///< frames sent per tick
-  std::uint64_t stale_timeout_ns = 2000000000ULL;   ///< newest position older: input_stale
-  std::uint64_t status_period_ns = 1000000000ULL;   ///< Heartbeat + Diagnostics period
-  bool start_on_goal = true;                        ///< a Goal frame also acts as Command start
+  std::uint32_t max_tx_frames_per_tick = 32;       ///< frames sent per tick
+  std::uint64_t stale_timeout_ns = 2000000000ULL;  ///< newest position older: input_stale
+  std::uint64_t status_period_ns = 1000000000ULL;  ///< Heartbeat + Diagnostics period
+  bool start_on_goal = true;                       ///< a Goal frame also acts as Command start
   /// A current measurement whose every component is within this of the value
   /// in force (m/s) changes nothing.
   double current_deadband_m_s = 0.02;
@@ -57,21 +57,21 @@ struct NodeConfig {
 /// Node counters. They only go up (wrap at 2^32).
 struct NodeStats {
   std::uint32_t ticks = 0;
-  std::uint32_t frames_received = 0;   ///< every frame read from the bus
-  std::uint32_t frames_malformed = 0;  ///< inbound ID, failed to decode or out of the grid
-  std::uint32_t frames_dropped = 0;    ///< unknown_ids + queue_overruns + current_overruns
-  std::uint32_t unknown_ids = 0;       ///< foreign IDs
-  std::uint32_t queue_overruns = 0;    ///< obstacle reports that found the FIFO full
+  std::uint32_t frames_received = 0;      ///< every frame read from the bus
+  std::uint32_t frames_malformed = 0;     ///< inbound ID, failed to decode or out of the grid
+  std::uint32_t frames_dropped = 0;       ///< unknown_ids + queue_overruns + current_overruns
+  std::uint32_t unknown_ids = 0;          ///< foreign IDs
+  std::uint32_t queue_overruns = 0;       ///< obstacle reports that found the FIFO full
   std::uint32_t obstacles_coalesced = 0;  ///< ... merged into an overflow box (applied)
   std::uint32_t obstacles_dropped = 0;    ///< ... clears not mergeable exactly (not applied)
   std::uint32_t current_overruns = 0;     ///< per-cell currents for a new cell, table full
-  std::uint32_t out_of_range = 0;      ///< the outside-the-grid part of frames_malformed
-  std::uint32_t counter_jumps = 0;     ///< rolling counter repeated or skipped
-  std::uint32_t rx_overruns = 0;       ///< driver/kernel drops (CanBusState::rx_overflows)
-  std::uint32_t rx_errors = 0;         ///< receive() returned an error
-  std::uint32_t rx_budget_hits = 0;    ///< ticks that stopped at max_rx_frames_per_tick
-  std::uint32_t error_frames = 0;      ///< controller error frames read
-  std::uint32_t bus_off_events = 0;    ///< transitions into bus-off
+  std::uint32_t out_of_range = 0;         ///< the outside-the-grid part of frames_malformed
+  std::uint32_t counter_jumps = 0;        ///< rolling counter repeated or skipped
+  std::uint32_t rx_overruns = 0;          ///< driver/kernel drops (CanBusState::rx_overflows)
+  std::uint32_t rx_errors = 0;            ///< receive() returned an error
+  std::uint32_t rx_budget_hits = 0;       ///< ticks that stopped at max_rx_frames_per_tick
+  std::uint32_t error_frames = 0;         ///< controller error frames read
+  std::uint32_t bus_off_events = 0;       ///< transitions into bus-off
   std::uint32_t error_passive_events = 0;
   std::uint32_t unsupported = 0;       ///< valid messages the planner cannot apply
   std::uint32_t events_applied = 0;    ///< slot values and obstacle boxes applied

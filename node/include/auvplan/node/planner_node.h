@@ -99,7 +99,9 @@ class PlannerNode {
     }
     const std::uint32_t moves = static_cast<std::uint32_t>(Planner::GridType::kMoves);
     const std::uint32_t headings = static_cast<std::uint32_t>(Planner::Graph::kHeadings);
-    const auto pow_dim = [](std::uint32_t side) { return kDim == 2 ? side * side : side * side * side; };
+    const auto pow_dim = [](std::uint32_t side) {
+      return kDim == 2 ? side * side : side * side * side;
+    };
     WorkCosts c;
     c.per_expansion = moves;
     c.per_restart = moves;
@@ -123,7 +125,8 @@ class PlannerNode {
     for (std::int32_t z = 0; z < d.depth; ++z) {
       for (std::int32_t y = 0; y < d.height; ++y) {
         for (std::int32_t x = 0; x < d.width; ++x) {
-          if (planner_.grid().at(Cell{x, y, z}) == Occupancy::kBlocked) core_.mark_static({x, y, z});
+          if (planner_.grid().at(Cell{x, y, z}) == Occupancy::kBlocked)
+            core_.mark_static({x, y, z});
         }
       }
     }
