@@ -83,3 +83,6 @@ add_subdirectory(cost)
 
 # Line-of-sight waypoints against a brute-force segment/cell reference.
 auvplan_core_test(core_waypoints_test waypoints_test.cpp)
+# Real-time behaviour: replans that used to overflow recover by themselves,
+# budgets bound the work per step.
+auvplan_core_test(core_replan_recovery_test replan_recovery_test.cpp)

@@ -11,12 +11,14 @@
 //   double threat(std::uint32_t cell) const;         // kInfinity: cannot enter
 //   struct Params; bytes_required(dims, params); init(arena, grid, params);
 //   template <class F> void on_cell_changed(std::uint32_t cell, bool blocked, F&& f);
-//       keeps derived fields current; f(q) for each cell whose edges changed.
-//   void note_cell_changed(std::uint32_t cell, bool blocked);     // O(1)
-//   bool field_repair_pending() const;
+//       keeps derived fields current; f(q) for each cell whose edges changed;
+//   or the queued form (GridPlanner prefers it when present):
+//   void note_cell_changed(std::uint32_t cell, bool blocked);      // O(1)
+//   bool field_repair_pending() const;                             // O(1)
 //   template <class F> std::uint32_t repair_field(std::uint32_t max_units, F&& f);
-//       the same, queued and done in bounded slices (units: see
-//       DistanceField::repair); kFieldReadsPerUnit = reads per unit.
+//       at most max_units units of derived-field repair, f(q) for each cell
+//       whose edges into it changed; returns the units used;
+//   kFieldReadsPerUnit: neighbour reads one repair unit costs.
 #pragma once
 
 #include <cstdint>
