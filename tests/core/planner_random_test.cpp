@@ -125,6 +125,16 @@ class RandomRun {
     }
   }
 
+  // A cell or box change only (no start or goal move), for the middle of a
+  // sliced replan.
+  std::string apply_map_change() {
+    const RefCell c = random_cell();
+    if (c == start_ || c == goal_) return "none";
+    const bool block = map_.free(c);
+    set_cell(c, block);
+    return block ? "block cell" : "free cell";
+  }
+
   std::string apply_random_change() {
     const int kind = rng_.range(0, 99);
     if (kind < 25) {  // one cell, mostly not the start or goal
@@ -186,15 +196,23 @@ class RandomRun {
   Status solve() {
     if (!sliced_) return planner_.plan();
     Status st = Status::kInProgress;
-    // each slice expands at least one vertex, and no vertex is expanded more
-    // than twice per replan in D* Lite, so this bound is generous
-    const std::uint64_t max_slices = 4U * map_.cells() * 26U + 100U;
+    // tiny budgets (1, 2, 7) or up to 50; every step's work within its budget
+    static constexpr std::uint32_t kTiny[] = {1, 2, 7};
+    const bool tiny = rng_.chance(0.5);
+    const std::uint64_t max_slices = 400U * map_.cells() * 26U + 1000U;
+    int interleaved = 0;
     for (std::uint64_t i = 0; i < max_slices && st == Status::kInProgress; ++i) {
-      const auto k = static_cast<std::uint32_t>(rng_.range(1, 50));
+      const auto k = tiny ? kTiny[rng_.range(0, 2)] : static_cast<std::uint32_t>(rng_.range(1, 50));
       st = planner_.step(k);
-      if (planner_.stats().search.last_step_expansions > k) {
+      if (planner_.stats().search.last_step_expansions > k ||
+          planner_.stats().search.last_step_work > k) {
         slice_overrun_ = true;
         overrun_status_ = st;
+      }
+      // now and then a change arrives between two slices of a replan
+      if (st == Status::kInProgress && interleaved < 3 && rng_.chance(0.02)) {
+        ++interleaved;
+        (void)apply_map_change();
       }
     }
     return st;
@@ -205,7 +223,7 @@ class RandomRun {
     last_ = solve();
     if (slice_overrun_) {
       return what +
-             ": step(k) expanded more than k vertices (stats().search.last_step_expansions, " +
+             ": step(k) did more than k units of work (stats().search.last_step_work, " +
              "status " + auvplan::status_name(overrun_status_) + ")";
     }
     std::string e = auvplan_test::check_result(planner_, last_, map_, start_, goal_);

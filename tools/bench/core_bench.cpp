@@ -6,17 +6,31 @@
 //                   incremental replan is timed
 //   BM_FirstPlan3D  128^3, 20 % random blocks, 26-connected, corner to corner
 // Counters: expansions per plan, and for the replan its expansions as a
-// fraction of a from-scratch plan on the same map. Before the benchmarks it
+// fraction of a from-scratch plan on the same map.
+//
+// `auvplan-core-bench --realtime [--reps N]` (no Google Benchmark run): the
+// worst single core call and the worst step(2000) (the node's default
+// budget) after one change, per mode (plain, greedy, lattice), 2D and 3D,
+// r_max 3 and 15, for two changes on a sparse map in open water: freeing
+// (and re-blocking) one isolated obstacle cell, and adding (and removing) a
+// 4x4x4 box next to the path (4x4 in 2D). Times are wall clock, max over
+// the repetitions; `work` is stats().search.last_step_work where the
+// planner has it (expansions otherwise). Before the benchmarks it
 // prints the memory per cell, (sizeof(planner) + bytes_required) / cells,
 // with the default capacities.
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include <benchmark/benchmark.h>
 
 #include <auvplan/core/arena.h>
+#include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
 
 #include "bench_rng.h"
@@ -184,9 +198,184 @@ BENCHMARK(BM_FirstPlan2D)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Replan2D)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FirstPlan3D)->Unit(benchmark::kMillisecond);
 
+// ---- --realtime -----------------------------------------------------------
+
+using Clock = std::chrono::steady_clock;
+double us_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+struct Worst {
+  double call_us = 0.0;  ///< the change call itself (set_blocked / set_box)
+  double step_us = 0.0;  ///< the slowest step(budget) until consistent
+  std::uint32_t step_work = 0;
+  std::uint32_t steps = 0;  ///< most steps to a consistent path
+  void add(double call, double step, std::uint32_t work, std::uint32_t n) {
+    if (call > call_us) call_us = call;
+    if (step > step_us) step_us = step;
+    if (work > step_work) step_work = work;
+    if (n > steps) steps = n;
+  }
+};
+
+template <class P>
+std::uint32_t step_work_of(const P& p) {
+#if defined(AUVPLAN_PLANNER_BUDGETED)
+  return p.stats().search.last_step_work;
+#else
+  return p.stats().search.last_step_expansions;
+#endif
+}
+
+// Steps with `budget` until the planner is no longer in progress; the
+// slowest step and its work.
+template <class P>
+void settle(P& p, std::uint32_t budget, double& worst_us, std::uint32_t& worst_work,
+            std::uint32_t& steps) {
+  worst_us = 0.0;
+  worst_work = 0;
+  steps = 0;
+  Status st = Status::kInProgress;
+  while (st == Status::kInProgress && steps < 2000000U) {
+    const Clock::time_point t0 = Clock::now();
+    st = p.step(budget);
+    const double us = us_since(t0);
+    ++steps;
+    if (us > worst_us) worst_us = us;
+    if (step_work_of(p) > worst_work) worst_work = step_work_of(p);
+  }
+}
+
+template <int kDim, bool kLattice>
+void realtime_case(const char* mode, const Dims& dims, double r_max, double k, int reps) {
+  using P = GridPlanner<kDim, auvplan::CostModel<kDim>, kLattice>;
+  PlannerConfig cfg;
+  cfg.dims = dims;
+  auvplan::CostParams params;
+  params.c = 1.0;
+  params.r_max = r_max;
+  params.k = k;
+  params.turn_mode = kLattice ? auvplan::TurnMode::kLattice : auvplan::TurnMode::kGreedy;
+  std::vector<std::uint8_t> memory(P::bytes_required(cfg, params));
+  Arena arena(memory.data(), memory.size());
+  auto p = std::make_unique<P>();
+  if (p->init(arena, cfg, params) != Status::kOk) {
+    std::printf("%s: init failed\n", mode);
+    return;
+  }
+  // open water: isolated obstacle cells, one per (2 r_max + 6)^dim block
+  Rng rng(kSeed + 11U);
+  const int gap = static_cast<int>(2.0 * r_max) + 6;
+  std::vector<Cell> isolated;
+  for (int z = kDim == 3 ? gap / 2 : 0; z < (kDim == 3 ? dims.depth : 1); z += gap) {
+    for (int y = gap / 2; y < dims.height; y += gap) {
+      for (int x = gap / 2; x < dims.width; x += gap) {
+        const int jx = static_cast<int>(rng.uniform() * 5.0) - 2;
+        const int jy = static_cast<int>(rng.uniform() * 5.0) - 2;
+        const Cell c{x + jx, y + jy, kDim == 3 ? z : 0};
+        if (p->grid().in_bounds(c)) {
+          (void)p->set_blocked(c, true);
+          isolated.push_back(c);
+        }
+      }
+    }
+  }
+  const Cell start{1, 1, kDim == 3 ? 1 : 0};
+  const Cell goal{dims.width - 2, dims.height - 2, kDim == 3 ? dims.depth - 2 : 0};
+  (void)p->set_goal(goal);
+  (void)p->set_start(start);
+  if (p->plan() != Status::kOk) {
+    std::printf("%s: no first plan\n", mode);
+    return;
+  }
+  constexpr std::uint32_t kBudget = 2000;
+  Worst free_cell;
+  Worst add_box;
+  double us = 0.0;
+  std::uint32_t work = 0;
+  std::uint32_t steps = 0;
+  for (int r = 0; r < reps && !isolated.empty(); ++r) {
+    // the isolated obstacle nearest to the middle of the path
+    const Cell mid = p->path_cell(p->path_size() / 2);
+    Cell best = isolated.front();
+    long best_d = 1L << 60;
+    for (const Cell& c : isolated) {
+      const long d = static_cast<long>(c.x - mid.x) * (c.x - mid.x) +
+                     static_cast<long>(c.y - mid.y) * (c.y - mid.y) +
+                     static_cast<long>(c.z - mid.z) * (c.z - mid.z);
+      if (d < best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    Clock::time_point t0 = Clock::now();
+    (void)p->set_blocked(best, false);
+    double call = us_since(t0);
+    settle(*p, kBudget, us, work, steps);
+    free_cell.add(call, us, work, steps);
+    t0 = Clock::now();
+    (void)p->set_blocked(best, true);
+    call = us_since(t0);
+    settle(*p, kBudget, us, work, steps);
+    free_cell.add(call, us, work, steps);
+
+    // a 4x4(x4) box next to the path, 10 cells after its middle, and away
+    const std::uint32_t at = p->path_size() / 2 + 10U < p->path_size() ? p->path_size() / 2 + 10U
+                                                                       : p->path_size() / 2;
+    const Cell c = p->path_cell(at);
+    const Cell lo{c.x + 1, c.y + 1, kDim == 3 ? c.z : 0};
+    const Cell hi{c.x + 4, c.y + 4, kDim == 3 ? c.z + 3 : 0};
+    t0 = Clock::now();
+    (void)p->set_box(lo, hi, true);
+    call = us_since(t0);
+    settle(*p, kBudget, us, work, steps);
+    add_box.add(call, us, work, steps);
+    t0 = Clock::now();
+    (void)p->set_box(lo, hi, false);
+    call = us_since(t0);
+    settle(*p, kBudget, us, work, steps);
+    add_box.add(call, us, work, steps);
+    // the boxes may have freed isolated cells: put them back
+    for (const Cell& q : isolated) {
+      if (p->grid().at(q) == auvplan::Occupancy::kFree) (void)p->set_blocked(q, true);
+    }
+    (void)p->plan();
+  }
+  const std::string size = std::to_string(dims.width) + "x" + std::to_string(dims.height) +
+                           (kDim == 3 ? "x" + std::to_string(dims.depth) : std::string());
+  std::printf("%dD %-11s %-7s r_max %4.1f  free/re-block cell: call %9.1f us, step %8.1f us, work "
+              "%6u, steps %5u | box add/remove: call %9.1f us, step %8.1f us, work %6u, steps "
+              "%5u\n",
+              kDim, size.c_str(), mode, r_max, free_cell.call_us, free_cell.step_us,
+              free_cell.step_work, free_cell.steps, add_box.call_us, add_box.step_us,
+              add_box.step_work, add_box.steps);
+  std::fflush(stdout);
+}
+
+int realtime_mode(int reps) {
+  for (const double r : {3.0, 15.0}) {
+    realtime_case<2, false>("plain", Dims{256, 256, 1}, r, 0.0, reps);
+    realtime_case<2, false>("greedy", Dims{256, 256, 1}, r, 1.0, reps);
+    realtime_case<2, true>("lattice", Dims{256, 256, 1}, r, 1.0, reps);
+    realtime_case<3, false>("plain", Dims{128, 128, 32}, r, 0.0, reps);
+    realtime_case<3, false>("greedy", Dims{128, 128, 32}, r, 1.0, reps);
+    realtime_case<3, true>("lattice", Dims{64, 64, 16}, r, 1.0, reps);
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--realtime") == 0) {
+      int reps = 3;
+      if (i + 2 < argc && std::strcmp(argv[i + 1], "--reps") == 0) {
+        reps = std::atoi(argv[i + 2]);
+      }
+      return realtime_mode(reps);
+    }
+  }
   std::printf("bytes per cell, plain mode, default capacities:\n");
   std::printf("  512x512   %.3f  (sizeof(GridPlanner<2>) = %zu)\n", bytes_per_cell<2>(512),
               sizeof(GridPlanner<2>));

@@ -21,6 +21,9 @@
 // Not thread-safe; no call allocates, throws or blocks.
 #pragma once
 
+/// step(n) charges all queued work to n (Stats::search.last_step_work).
+#define AUVPLAN_PLANNER_BUDGETED 1
+
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
