@@ -13,12 +13,12 @@
 // budget) after one change, per mode (plain, greedy, lattice), 2D and 3D,
 // r_max 3 and 15, for two changes on a sparse map in open water: freeing
 // (and re-blocking) one isolated obstacle cell, and adding (and removing) a
-// 4x4x4 box next to the path (4x4 in 2D). Times are wall clock, max over
-// the repetitions; `work` is stats().search.last_step_work where the
+// 4x4x4 box next to the path (4x4 in 2D). Times are max over
+// the repetitions, thread CPU time (clock_gettime); `work` is stats().search.last_step_work where the
 // planner has it (expansions otherwise). Before the benchmarks it
 // prints the memory per cell, (sizeof(planner) + bytes_required) / cells,
 // with the default capacities.
-#include <chrono>
+#include <ctime>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -200,10 +200,16 @@ BENCHMARK(BM_FirstPlan3D)->Unit(benchmark::kMillisecond);
 
 // ---- --realtime -----------------------------------------------------------
 
-using Clock = std::chrono::steady_clock;
-double us_since(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
+// Thread CPU time: on a shared machine, wall-clock maxima are preemptions.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  }
+};
+double us_since(double t0) { return Clock::now() - t0; }
 
 struct Worst {
   double call_us = 0.0;  ///< the change call itself (set_blocked / set_box)
@@ -267,7 +273,8 @@ void realtime_case(const char* mode, const Dims& dims, double r_max, double k, i
   Rng rng(kSeed + 11U);
   const int gap = static_cast<int>(2.0 * r_max) + 6;
   std::vector<Cell> isolated;
-  for (int z = kDim == 3 ? gap / 2 : 0; z < (kDim == 3 ? dims.depth : 1); z += gap) {
+  const int z0 = kDim == 3 ? (gap / 2 < dims.depth / 2 ? gap / 2 : dims.depth / 2) : 0;
+  for (int z = z0; z < (kDim == 3 ? dims.depth : 1); z += gap) {
     for (int y = gap / 2; y < dims.height; y += gap) {
       for (int x = gap / 2; x < dims.width; x += gap) {
         const int jx = static_cast<int>(rng.uniform() * 5.0) - 2;

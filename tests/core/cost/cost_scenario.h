@@ -174,6 +174,22 @@ struct CorePlanner {
   }
 };
 
+/// plan(), or for two in three calls (by `n`) step(k) with tiny budgets
+/// k in {1, 2, 7}; every step's work must stay within its budget.
+template <class P>
+auvplan::Status sliced_plan(P& planner, int n) {
+  if (n % 3 == 0) return planner.plan();
+  static constexpr std::uint32_t kTiny[] = {1, 2, 7};
+  auvplan::Status st = auvplan::Status::kInProgress;
+  for (std::uint32_t i = 0; st == auvplan::Status::kInProgress && i < 100000000U; ++i) {
+    const std::uint32_t k = kTiny[(i + static_cast<std::uint32_t>(n)) % 3U];
+    st = planner.step(k);
+    EXPECT_LE(planner.stats().search.last_step_work, k);
+    if (planner.stats().search.last_step_work > k) break;
+  }
+  return st;
+}
+
 inline bool has_path(auvplan::Status st) { return st == auvplan::Status::kOk; }
 inline bool no_path(auvplan::Status st) {
   return st == auvplan::Status::kNoPath || st == auvplan::Status::kGoalBlocked;

@@ -47,7 +47,7 @@ void run_greedy(std::uint64_t base_seed, int scenarios, int max_side, int events
       }
       ASSERT_TRUE(world.ok()) << spec.describe();
       const std::string where = spec.describe() + " event " + std::to_string(e) + " (" + what + ")";
-      const Status st = world.greedy()->plan();
+      const Status st = sliced_plan(*world.greedy(), e);
       const ref::P3 start = to_ref(world.start());
       const ref::P3 goal = to_ref(world.goal());
       const int h = world.ref_heading();

@@ -30,7 +30,7 @@ template <int kDim, bool kLattice>
 bool check_planner(CorePlanner<kDim, kLattice>& planner, const ref::LatticeReference& reference,
                    const World<kDim>& world, bool with_turn, const std::string& where, Tally& tally,
                    bool& path_ok) {
-  const Status st = planner->plan();
+  const Status st = sliced_plan(*planner, tally.checks);
   const ref::P3 start = to_ref(world.start());
   const ref::P3 goal = to_ref(world.goal());
   const int heading = world.ref_heading();
