@@ -215,7 +215,7 @@ TEST(Capacity, PathTooLongKeepsPreviousPath) {
 TEST(Capacity, DefaultCapacities) {
   EXPECT_EQ(auvplan::default_queue_capacity(100), 100U);
   EXPECT_EQ(auvplan::default_queue_capacity(10000), 4096U);
-  EXPECT_EQ(auvplan::default_queue_capacity(514U * 514U), 514U * 514U / 16U);
+  EXPECT_EQ(auvplan::default_queue_capacity(514U * 514U), 514U * 514U / 13U);
   EXPECT_EQ(auvplan::default_path_capacity(100), 100U);
   EXPECT_EQ(auvplan::default_path_capacity(10000), 1024U);
   EXPECT_EQ(auvplan::default_path_capacity(514U * 514U), 514U * 514U / 32U);

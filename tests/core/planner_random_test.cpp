@@ -222,8 +222,7 @@ class RandomRun {
     if (box_error_) return what + ": set_box returned the wrong status";
     last_ = solve();
     if (slice_overrun_) {
-      return what +
-             ": step(k) did more than k units of work (stats().search.last_step_work, " +
+      return what + ": step(k) did more than k units of work (stats().search.last_step_work, " +
              "status " + auvplan::status_name(overrun_status_) + ")";
     }
     std::string e = auvplan_test::check_result(planner_, last_, map_, start_, goal_);

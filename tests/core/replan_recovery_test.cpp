@@ -5,6 +5,7 @@
 // cost.
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,14 +69,16 @@ Status fresh_plan(const P& src, const PlannerConfig& cfg, const typename P::Cost
 // With the old default queue (states / 2, sized on first plans) and no
 // recovery, 10 of these 25 seeds hit kCapacityExceeded where a fresh
 // planner succeeded.
-TEST(ReplanRecovery, Lattice2DTogglesPerMove) {
+// Runs the lattice scenario; `queue` 0 is the default. Returns the largest
+// queue size any replan reached (the first plan excluded).
+std::uint32_t lattice_toggles(std::uint32_t queue, int& replans, int& mismatches) {
   using P = GridPlanner<2, CostModel<2>, true>;
-  int replans = 0;
-  int mismatches = 0;
+  std::uint32_t high_water = 0;
   for (std::uint64_t seed = 1; seed <= 25; ++seed) {
     Rng rng(seed * 7919U + 13U);
     PlannerConfig cfg;
     cfg.dims = Dims{30, 30, 1};
+    cfg.queue_capacity = queue;
     CostParams params;
     params.c = 1.0;
     params.r_min = 0.0;
@@ -83,7 +86,7 @@ TEST(ReplanRecovery, Lattice2DTogglesPerMove) {
     params.k = 5.0;
     const double density = 0.1;
     Owned<P> o;
-    ASSERT_EQ(o.init(cfg, params), Status::kOk);
+    if (o.init(cfg, params) != Status::kOk) return 0;
     P& p = *o.p;
     const Cell goal{29, 29, 0};
     Cell start{0, 0, 0};
@@ -94,22 +97,26 @@ TEST(ReplanRecovery, Lattice2DTogglesPerMove) {
         if (rng.chance(density) && !(c == goal) && !(c == start)) (void)p.set_blocked(c, true);
       }
     }
-    ASSERT_EQ(p.set_goal(goal), Status::kOk);
-    ASSERT_EQ(p.set_start(start, heading), Status::kOk);
+    (void)p.set_goal(goal);
+    (void)p.set_start(start, heading);
     Status st = p.plan();
     for (int round = 0; round < 60 && st == Status::kOk && p.path_size() > 1; ++round) {
       // move one cell along the path
       const Cell next = p.path_cell(1);
       heading = auvplan::Moves<2>::index_of(next.x - start.x, next.y - start.y, 0);
       start = next;
-      ASSERT_EQ(p.set_start(start, heading), Status::kOk);
+      (void)p.set_start(start, heading);
       if (start == goal) break;
       for (int t = 0; t < 3; ++t) {
         const Cell c{rng.range(0, 29), rng.range(0, 29), 0};
         if (c == goal || c == start) continue;
         (void)p.set_blocked(c, p.grid().at(c) != auvplan::Occupancy::kBlocked);
       }
+      p.reset_queue_high_water();
       st = p.plan();
+      if (p.stats().search.queue_high_water > high_water) {
+        high_water = p.stats().search.queue_high_water;
+      }
       ++replans;
       double ref_cost = 0.0;
       const Status ref = fresh_plan(p, cfg, params, goal, start, heading, ref_cost);
@@ -126,8 +133,32 @@ TEST(ReplanRecovery, Lattice2DTogglesPerMove) {
       }
     }
   }
+  return high_water;
+}
+
+TEST(ReplanRecovery, Lattice2DTogglesPerMove) {
+  int replans = 0;
+  int mismatches = 0;
+  (void)lattice_toggles(0, replans, mismatches);
   EXPECT_GT(replans, 500);
   EXPECT_EQ(mismatches, 0);
+}
+
+// The replan high-water mark of the same runs with a queue as large as the
+// state space (printed; docs/design.md quotes it): what a default must hold
+// for replans to never need the recovery.
+TEST(ReplanRecovery, Lattice2DReplanHighWater) {
+  using P = GridPlanner<2, CostModel<2>, true>;
+  PlannerConfig cfg;
+  cfg.dims = Dims{30, 30, 1};
+  const std::uint32_t states = P::states_for(cfg);
+  int replans = 0;
+  int mismatches = 0;
+  const std::uint32_t hw = lattice_toggles(states, replans, mismatches);
+  EXPECT_EQ(mismatches, 0);
+  std::printf("lattice 2D 30x30: replan queue high water %u of %u states (%.3f), default %u\n", hw,
+              states, static_cast<double>(hw) / states, P::queue_capacity_for(PlannerConfig{cfg}));
+  EXPECT_GT(hw, 0U);
 }
 
 }  // namespace
@@ -179,8 +210,10 @@ TEST(ReplanRecovery, Plain3DRoundsOfReplanning) {
     if (p.grid().in_bounds(c) && !(c == goal)) (void)p.set_blocked(c, true);
     start = p.path_cell(1);
     ASSERT_EQ(p.set_start(start), Status::kOk);
+    p.reset_queue_high_water();
     const Status st = p.plan();
-    if (p.stats().search.queue_high_water > high_water) high_water = p.stats().search.queue_high_water;
+    if (p.stats().search.queue_high_water > high_water)
+      high_water = p.stats().search.queue_high_water;
     if (st != Status::kOk) {
       double ref_cost = 0.0;
       const Status ref = fresh_plan(p, cfg, params, goal, start, P::kNoHeading, ref_cost);
@@ -191,6 +224,10 @@ TEST(ReplanRecovery, Plain3DRoundsOfReplanning) {
       if (ref != Status::kOk) break;
     }
   }
-  RecordProperty("queue_high_water", static_cast<int>(high_water));
+  std::printf(
+      "plain 3D 128x128x32: replan queue high water %u of %u cells (%.4f), queue %u, "
+      "recoveries %u\n",
+      high_water, P::states_for(cfg), static_cast<double>(high_water) / P::states_for(cfg),
+      p.stats().search.queue_capacity, p.stats().recoveries);
   EXPECT_GE(rounds, 100);
 }

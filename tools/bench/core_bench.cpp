@@ -6,23 +6,26 @@
 //                   incremental replan is timed
 //   BM_FirstPlan3D  128^3, 20 % random blocks, 26-connected, corner to corner
 // Counters: expansions per plan, and for the replan its expansions as a
-// fraction of a from-scratch plan on the same map.
+// fraction of a from-scratch plan on the same map. Before the benchmarks it
+// prints the memory per cell, (sizeof(planner) + bytes_required) / cells,
+// with the default capacities.
 //
 // `auvplan-core-bench --realtime [--reps N]` (no Google Benchmark run): the
 // worst single core call and the worst step(2000) (the node's default
 // budget) after one change, per mode (plain, greedy, lattice), 2D and 3D,
 // r_max 3 and 15, for two changes on a sparse map in open water: freeing
 // (and re-blocking) one isolated obstacle cell, and adding (and removing) a
-// 4x4x4 box next to the path (4x4 in 2D). Times are max over
-// the repetitions, thread CPU time (clock_gettime); `work` is stats().search.last_step_work where the
-// planner has it (expansions otherwise). Before the benchmarks it
-// prints the memory per cell, (sizeof(planner) + bytes_required) / cells,
-// with the default capacities.
-#include <ctime>
+// 4x4x4 box next to the path (4x4 in 2D). Times are the max over the
+// repetitions of thread CPU time (clock_gettime); `work` is
+// stats().search.last_step_work where the planner has it (expansions
+// otherwise). With AUVPLAN_RT_CURRENT=1 in the environment it compares
+// instead a restart with a sliced re-derivation of every vertex after
+// uniform-current changes.
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <vector>
@@ -327,8 +330,8 @@ void realtime_case(const char* mode, const Dims& dims, double r_max, double k, i
     free_cell.add(call, us, work, steps);
 
     // a 4x4(x4) box next to the path, 10 cells after its middle, and away
-    const std::uint32_t at = p->path_size() / 2 + 10U < p->path_size() ? p->path_size() / 2 + 10U
-                                                                       : p->path_size() / 2;
+    const std::uint32_t at =
+        p->path_size() / 2 + 10U < p->path_size() ? p->path_size() / 2 + 10U : p->path_size() / 2;
     const Cell c = p->path_cell(at);
     const Cell lo{c.x + 1, c.y + 1, kDim == 3 ? c.z : 0};
     const Cell hi{c.x + 4, c.y + 4, kDim == 3 ? c.z + 3 : 0};
@@ -350,16 +353,93 @@ void realtime_case(const char* mode, const Dims& dims, double r_max, double k, i
   }
   const std::string size = std::to_string(dims.width) + "x" + std::to_string(dims.height) +
                            (kDim == 3 ? "x" + std::to_string(dims.depth) : std::string());
-  std::printf("%dD %-11s %-7s r_max %4.1f  free/re-block cell: call %9.1f us, step %8.1f us, work "
-              "%6u, steps %5u | box add/remove: call %9.1f us, step %8.1f us, work %6u, steps "
-              "%5u\n",
-              kDim, size.c_str(), mode, r_max, free_cell.call_us, free_cell.step_us,
-              free_cell.step_work, free_cell.steps, add_box.call_us, add_box.step_us,
-              add_box.step_work, add_box.steps);
+#if defined(AUVPLAN_PLANNER_BUDGETED)
+  std::printf(
+      "  [recoveries %u, expansions %llu, dirty overflows %u, field units %llu, reports "
+      "%llu, re-derived %llu]\n",
+      p->stats().recoveries, static_cast<unsigned long long>(p->stats().search.expansions),
+      p->stats().dirty_overflows, static_cast<unsigned long long>(p->stats().field_units),
+      static_cast<unsigned long long>(p->stats().field_reports),
+      static_cast<unsigned long long>(p->stats().rederived));
+#endif
+  std::printf(
+      "%dD %-11s %-7s r_max %4.1f  free/re-block cell: call %9.1f us, step %8.1f us, work "
+      "%6u, steps %5u | box add/remove: call %9.1f us, step %8.1f us, work %6u, steps "
+      "%5u\n",
+      kDim, size.c_str(), mode, r_max, free_cell.call_us, free_cell.step_us, free_cell.step_work,
+      free_cell.steps, add_box.call_us, add_box.step_us, add_box.step_work, add_box.steps);
   std::fflush(stdout);
 }
 
+#if defined(AUVPLAN_PLANNER_BUDGETED)
+// A uniform-current change that keeps the heuristic (the current weakens):
+// total units and steps of step(2000) to a consistent path, with a restart
+// and with the sliced re-derivation of every vertex.
+template <int kDim>
+void current_case(const Dims& dims, bool rederive) {
+  using P = GridPlanner<kDim, auvplan::CostModel<kDim>, false>;
+  PlannerConfig cfg;
+  cfg.dims = dims;
+  cfg.rederive_on_current_change = rederive;
+  auvplan::CostParams params;
+  params.c = 1.0;
+  params.r_max = 3.0;
+  params.model = auvplan::CurrentModel::kEnergy;
+  params.uniform_current = auvplan::Vec3(0.5, 0.2, 0.0);
+  std::vector<std::uint8_t> memory(P::bytes_required(cfg, params));
+  Arena arena(memory.data(), memory.size());
+  auto p = std::make_unique<P>();
+  if (p->init(arena, cfg, params) != Status::kOk) return;
+  Rng rng(kSeed + 5U);
+  for (int z = 0; z < dims.depth; ++z) {
+    for (int y = 0; y < dims.height; ++y) {
+      for (int x = 0; x < dims.width; ++x) {
+        if (rng.uniform() < 0.1) (void)p->set_blocked(Cell{x, y, z}, true);
+      }
+    }
+  }
+  const Cell start{1, 1, kDim == 3 ? 1 : 0};
+  const Cell goal{dims.width - 2, dims.height - 2, kDim == 3 ? dims.depth - 2 : 0};
+  (void)p->set_blocked(start, false);
+  (void)p->set_blocked(goal, false);
+  (void)p->set_goal(goal);
+  (void)p->set_start(start);
+  (void)p->plan();
+  std::uint64_t units = 0;
+  std::uint32_t steps = 0;
+  double worst = 0.0;
+  const auvplan::Vec3 weaker[] = {auvplan::Vec3(0.45, 0.2, 0.0), auvplan::Vec3(0.4, 0.25, 0.0),
+                                  auvplan::Vec3(0.3, 0.3, 0.0)};
+  for (const auvplan::Vec3& w : weaker) {
+    (void)p->set_uniform_current(w);
+    Status st = Status::kInProgress;
+    while (st == Status::kInProgress) {
+      const double t0 = Clock::now();
+      st = p->step(2000);
+      const double us = us_since(t0);
+      if (us > worst) worst = us;
+      units += p->stats().search.last_step_work;
+      ++steps;
+    }
+  }
+  std::printf(
+      "%dD current change (energy model, 3 weaker values), %-9s: %8llu units, %5u steps of "
+      "2000, worst step %.1f us\n",
+      kDim, rederive ? "re-derive" : "restart", static_cast<unsigned long long>(units), steps,
+      worst);
+}
+#endif
+
 int realtime_mode(int reps) {
+#if defined(AUVPLAN_PLANNER_BUDGETED)
+  if (std::getenv("AUVPLAN_RT_CURRENT") != nullptr) {
+    current_case<2>(Dims{256, 256, 1}, false);
+    current_case<2>(Dims{256, 256, 1}, true);
+    current_case<3>(Dims{64, 64, 32}, false);
+    current_case<3>(Dims{64, 64, 32}, true);
+    return 0;
+  }
+#endif
   for (const double r : {3.0, 15.0}) {
     realtime_case<2, false>("plain", Dims{256, 256, 1}, r, 0.0, reps);
     realtime_case<2, false>("greedy", Dims{256, 256, 1}, r, 1.0, reps);

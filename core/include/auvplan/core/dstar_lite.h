@@ -106,7 +106,7 @@ class DStarLite {
   static constexpr int kDegree = Graph::kHeadings == 1 ? Graph::kMoves : Graph::kHeadings;
   static constexpr std::uint64_t kExpansionTicks = Work::kTicksPerUnit;
   static constexpr std::uint64_t kPopTicks = Work::kTicksPerUnit / kDegree;
-  static constexpr std::uint64_t kResetStatesPerUnit = 16U * kDegree;
+  static constexpr std::uint64_t kResetStatesPerUnit = 16U * static_cast<std::uint64_t>(kDegree);
   /// States cleared per unit of budget (kept under its old name).
   static constexpr std::uint64_t kResetPerExpansion = kResetStatesPerUnit;
 

@@ -50,19 +50,22 @@ struct PlannerConfig {
   bool rederive_on_current_change = false;
 };
 
-/// Re-derivation queue entries (cells) kept when more cells than that are
-/// pending, a sliced sweep of the dirty bits takes over: one per 32 cells,
+/// Re-derivation queue entries (cells); when more cells than that are
+/// pending, a sliced sweep of the dirty bits takes over: one per 64 cells,
 /// at least 64, at most one per cell.
 constexpr std::uint32_t default_dirty_capacity(std::uint64_t cells) noexcept {
-  const std::uint64_t q = cells / 32U < 64U ? 64U : cells / 32U;
+  const std::uint64_t q = cells / 64U < 64U ? 64U : cells / 64U;
   return static_cast<std::uint32_t>(q < cells ? q : cells);
 }
 
 /// Queue entries for `cells` storage cells when the caller does not say:
-/// one per 16 cells (the D* Lite frontier is a surface, not a volume), at
-/// least 4096, at most one per cell.
+/// one per 13 cells (the D* Lite frontier is a surface, not a volume), at
+/// least 4096, at most one per cell. Sized on replans, not first plans: 80+
+/// rounds of free-a-cell / block-near-the-path / move on a 3D 128x128x32
+/// 20 % map peak at 0.0685 entries per cell (1/14.6; the old 1/16 overflowed
+/// there). An overflow in a replan is recovered by a sliced restart anyway.
 constexpr std::uint32_t default_queue_capacity(std::uint64_t cells) noexcept {
-  const std::uint64_t q = cells / 16U < 4096U ? 4096U : cells / 16U;
+  const std::uint64_t q = cells / 13U < 4096U ? 4096U : cells / 13U;
   return static_cast<std::uint32_t>(q < cells ? q : cells);
 }
 
@@ -71,7 +74,6 @@ constexpr std::uint32_t default_path_capacity(std::uint64_t cells) noexcept {
   const std::uint64_t p = cells / 32U < 1024U ? 1024U : cells / 32U;
   return static_cast<std::uint32_t>(p < cells ? p : cells);
 }
-
 
 namespace planner_detail {
 // Whether a cost policy has the queued field-repair interface (cost.h).
@@ -105,12 +107,15 @@ class GridPlanner {
     SearchStats search;
     std::uint32_t path_length = 0;  ///< cells in the current path
     std::uint32_t path_capacity = 0;
-    std::uint32_t replans = 0;           ///< consistent results after a change
-    std::uint32_t recoveries = 0;        ///< sliced restarts after an overflow in a replan
-    std::uint32_t capacity_failures = 0; ///< fresh plans that did not fit
-    std::uint32_t pending_cells = 0;     ///< cells queued for re-derivation
-    std::uint32_t dirty_overflows = 0;   ///< times the queue spilled into a sweep
-    std::uint32_t max_step_work = 0;     ///< largest last_step_work since init
+    std::uint32_t replans = 0;            ///< consistent results after a change
+    std::uint32_t recoveries = 0;         ///< sliced restarts after an overflow in a replan
+    std::uint32_t capacity_failures = 0;  ///< fresh plans that did not fit
+    std::uint32_t pending_cells = 0;      ///< cells queued for re-derivation
+    std::uint32_t dirty_overflows = 0;    ///< times the queue spilled into a sweep
+    std::uint32_t max_step_work = 0;      ///< largest last_step_work since init
+    std::uint64_t field_units = 0;        ///< distance-field repair units since init
+    std::uint64_t rederived = 0;          ///< states re-derived after changes since init
+    std::uint64_t field_reports = 0;      ///< cells the field reported changed since init
   };
 
   static constexpr std::uint32_t path_capacity_for(const PlannerConfig& cfg) noexcept {
@@ -128,8 +133,9 @@ class GridPlanner {
     const std::uint32_t states = states_for(cfg);
     if (cfg.queue_capacity != 0) return cfg.queue_capacity;
     if (!kLattice) return default_queue_capacity(states);
-    // one entry per 2 states: energy-model plans in 3D reach ~0.27 (measured)
-    const std::uint32_t q = states / 2U < 4096U ? 4096U : states / 2U;
+    // two entries per 3 states: first plans (energy model, 3D) reach 0.27,
+    // replans with strong steering (2D 30x30, k 5, 3 toggles per move) 0.632
+    const std::uint32_t q = states / 3U * 2U < 4096U ? 4096U : states / 3U * 2U;
     return q < states ? q : states;
   }
   static constexpr std::uint32_t dirty_capacity_for(const PlannerConfig& cfg) noexcept {
@@ -386,6 +392,10 @@ class GridPlanner {
     return st;
   }
 
+  /// Starts a new queue high-water mark (stats().search.queue_high_water)
+  /// at the current queue size, e.g. to measure one replan. O(1).
+  void reset_queue_high_water() noexcept { search_.reset_high_water(); }
+
   /// step() until it is no longer kInProgress.
   [[nodiscard]] Status plan() noexcept {
     Status st = Status::kInProgress;
@@ -476,6 +486,7 @@ class GridPlanner {
       const std::uint64_t cost = searching ? kUnit : kSmall;
       if (!w.afford(cost)) return false;
       w.charge(cost);
+      if (searching) ++stats_.rederived;
       if (searching && search_.state_changed(graph_.state(cur_cell_, cur_h_))) {
         fresh_ = false;
         invalidate_path();
@@ -500,8 +511,11 @@ class GridPlanner {
         if (units == 0) return false;
         const std::uint32_t max_units =
             units > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(units);
-        const std::uint32_t used =
-            cost_.repair_field(max_units, [this](std::uint32_t q) { mark_around(q); });
+        const std::uint32_t used = cost_.repair_field(max_units, [this](std::uint32_t q) {
+          ++stats_.field_reports;
+          mark_around(q);
+        });
+        stats_.field_units += used;
         w.charge(static_cast<std::uint64_t>(used < max_units ? used : max_units) * field_ticks_);
         if (used == 0) break;  // nothing it could do: do not spin
       }
