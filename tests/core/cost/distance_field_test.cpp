@@ -107,8 +107,7 @@ class Standalone {
     int problems = 0;
     long slices = 0;
     while (field_.repair_pending()) {
-      const std::uint32_t used =
-          field_.repair(slice, [&](std::uint32_t q) { reported[q] = 1; });
+      const std::uint32_t used = field_.repair(slice, [&](std::uint32_t q) { reported[q] = 1; });
       if (used > slice || used == 0) {
         ++problems;
         why += " slice used " + std::to_string(used) + " of " + std::to_string(slice) + ";";
@@ -283,15 +282,19 @@ void run_interleaved(const Dims& dims, double r_max, std::uint64_t seed, double 
   ASSERT_EQ(s.mismatches(first), 0) << "r_max=" << r_max << " seed=" << seed << ": " << first;
 }
 
+// Seed 0xD15D2008 (2D, r_max 15) caught a cell blocked and freed again
+// before its blocked seed ran: it kept its old value and took no offers.
 TEST(CostDistanceField, NotesBetweenSlices) {
   std::uint64_t seed = 0xD15D2000ULL;
-  for (const double r : {1.5, 3.0, 6.0, 13.5, 15.0}) {
-    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.05);
-    run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.3);
-  }
-  for (const double r : {1.5, 3.0, 7.5, 10.0}) {
-    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.04);
-    run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.25);
+  for (int rep = 0; rep < 6; ++rep) {
+    for (const double r : {1.5, 3.0, 6.0, 13.5, 15.0}) {
+      run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.05);
+      run_interleaved<2>(Dims{30, 26, 1}, r, seed++, 0.3);
+    }
+    for (const double r : {1.5, 3.0, 7.5, 10.0}) {
+      run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.04);
+      run_interleaved<3>(Dims{13, 12, 10}, r, seed++, 0.25);
+    }
   }
 }
 
@@ -343,13 +346,13 @@ TEST(CostDistanceField, ArenaSizing) {
     const std::size_t need2 =
         auvplan::Grid<2>::bytes_required(d2) + auvplan::DistanceField<2>::bytes_required(d2, r);
     EXPECT_TRUE(Standalone<2>(d2, r, need2).ok());
-    const std::size_t queue2 = 4U * auvplan::DistanceField<2>::queue_capacity(r);
+    const std::size_t queue2 = std::size_t{4} * auvplan::DistanceField<2>::queue_capacity(r);
     EXPECT_FALSE(Standalone<2>(d2, r, need2 - queue2).ok());
     const Dims d3{9, 8, 7};
     const std::size_t need3 =
         auvplan::Grid<3>::bytes_required(d3) + auvplan::DistanceField<3>::bytes_required(d3, r);
     EXPECT_TRUE(Standalone<3>(d3, r, need3).ok());
-    const std::size_t queue3 = 4U * auvplan::DistanceField<3>::queue_capacity(r);
+    const std::size_t queue3 = std::size_t{4} * auvplan::DistanceField<3>::queue_capacity(r);
     EXPECT_FALSE(Standalone<3>(d3, r, need3 - queue3).ok());
   }
 }

@@ -69,10 +69,12 @@ class DistanceField {
         for (std::int32_t x = -r; x <= r; ++x) n += x * x + y * y + z * z <= r2 ? 1U : 0U;
     return n;
   }
-  /// Entries of the work queue: one ball plus 256. A repair that needs more
-  /// (many changes far apart, or one large box) falls back to a rebuild.
+  /// Entries of the work queue: two balls plus 1024. Blocked seeds start at
+  /// once only while the queue is less than a quarter full, freed seeds one
+  /// at a time, so it holds about the fronts of a few waves; a repair that
+  /// needs more falls back to a rebuild (rebuilds() counts them).
   static constexpr std::uint32_t queue_capacity(double r_max) noexcept {
-    return ball_count(r_max) + 256U;
+    return 2U * ball_count(r_max) + 1024U;
   }
 
   static constexpr std::size_t bytes_required(const Dims& dims,
@@ -110,6 +112,7 @@ class DistanceField {
       return Status::kCapacityExceeded;
     }
     build_tables();
+    small_index_ = grid.storage_cells() < kNoCorrectionTag;
     corrections_n_ = 0;
     const auto* const table = corrections();
     const std::uint32_t total = kDim == 2 ? sizeof(distance_field_detail::kCorrections2) /
@@ -154,24 +157,25 @@ class DistanceField {
       } else if (pull_active_) {
         pull_corrections(changed);
         ++used;
+      } else if (job_ == Job::kNone && seed_count_ != 0 &&
+                 (work_count_ == 0 ||
+                  ((seeds_[seed_head_] & kFreedTag) == 0U && work_count_ < queue_cap_ / 4U))) {
+        // the next seed; blocked seeds start at once (their waves then run
+        // together), freed ones once the queue is drained
+        next_seed(changed);
+        ++used;
       } else if (work_count_ != 0) {
         const std::uint32_t e = queue_[work_head_];
         work_head_ = work_head_ + 1U == queue_cap_ ? 0U : work_head_ + 1U;
         --work_count_;
         if ((e & kPullTag) != 0U) {
-          pull(e & ~kPullTag, changed);
+          pull(e & ~(kPullTag | kNoCorrectionTag), (e & kNoCorrectionTag) == 0U, changed);
         } else {
           offer(e, changed);
         }
         ++used;
       } else if (job_ != Job::kNone) {
         job_unit(changed);
-        ++used;
-      } else if (seed_count_ != 0) {
-        const std::uint32_t e = seeds_[seed_head_];
-        seed_head_ = seed_head_ + 1U == kSeedCapacity ? 0U : seed_head_ + 1U;
-        --seed_count_;
-        start_job(e & ~kFreedTag, (e & kFreedTag) != 0U, changed);
         ++used;
       } else {
         break;
@@ -204,9 +208,14 @@ class DistanceField {
     std::int8_t dz;
     std::uint8_t d2;
   };
-  enum class Job : std::uint8_t { kNone, kStampCorrections, kScan };
+  enum class Job : std::uint8_t { kNone, kStampCorrections, kRegion, kScan };
   static constexpr std::uint32_t kFreedTag = 0x80000000U;
   static constexpr std::uint32_t kPullTag = 0x80000000U;
+  /// On a pull: the region of its freed cell holds no other obstacle (used
+  /// only when every storage index is below 2^30).
+  static constexpr std::uint32_t kNoCorrectionTag = 0x40000000U;
+  static std::int32_t max_(std::int32_t a, std::int32_t b) noexcept { return a > b ? a : b; }
+  static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
   using MT = MoveTable<kDim>;
 
   static const distance_field_detail::CorrectionOffset* corrections() noexcept {
@@ -215,6 +224,8 @@ class DistanceField {
   }
 
   void build_tables() noexcept {
+    for (int d = 0; d < kMoves; ++d)
+      cube_move_[d] = MT::kTable.dx[d] + side_ * (MT::kTable.dy[d] + side_ * MT::kTable.dz[d]);
     // counting sort of the ball by d2, then z, y, x
     for (std::int32_t k = 0; k <= kMaxD2 + 1; ++k) start_[k] = 0;
     const std::int32_t r = radius_;
@@ -243,7 +254,8 @@ class DistanceField {
 
   std::uint32_t cube_index(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
     const std::int32_t r = radius_;
-    return static_cast<std::uint32_t>((x + r) + side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
+    return static_cast<std::uint32_t>((x + r) +
+                                      side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
   }
   /// Code of the offset (x, y, z) from a cell to its obstacle; d <= r2_max_.
   std::uint16_t encode(std::int32_t x, std::int32_t y, std::int32_t z,
@@ -265,7 +277,8 @@ class DistanceField {
     return add(q, storage_offset(o.dx, o.dy, o.dz));
   }
   /// Whether (d, ref) beats cell q's current code (ties: smaller index).
-  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d, std::uint32_t ref) const noexcept {
+  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d,
+              std::uint32_t ref) const noexcept {
     if (cur == kFarCode) return true;
     const auto cd = static_cast<std::int32_t>(cur >> 8U);
     if (d != cd) return d < cd;
@@ -283,7 +296,12 @@ class DistanceField {
     if ((old >> 8U) != (c >> 8U)) changed(q);
   }
 
+  static bool in_box(const Cell& c, const Cell& lo, const Cell& hi) noexcept {
+    return c.x >= lo.x && c.y >= lo.y && c.z >= lo.z && c.x <= hi.x && c.y <= hi.y && c.z <= hi.z;
+  }
+
   void note(std::uint32_t i, bool freed) noexcept {
+    if (!freed) clean_valid_ = false;
     if (seed_count_ == kSeedCapacity) {
       start_rebuild();  // the rebuild reads the grid: every noted change is in it
       return;
@@ -320,16 +338,18 @@ class DistanceField {
     const Offset& o = decode(c);
     const std::uint32_t ref = add(s, storage_offset(o.dx, o.dy, o.dz));
     if (!grid_->blocked(ref)) return;  // stale: the freed cell's scan clears s
+    const auto base = static_cast<std::int32_t>(cube_index(o.dx, o.dy, o.dz));
     for (int d = 0; d < kMoves; ++d) {
-      const std::uint32_t n = grid_->neighbour(s, d);
-      if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
       const std::int32_t x = o.dx - MT::kTable.dx[d];
       const std::int32_t y = o.dy - MT::kTable.dy[d];
       const std::int32_t z = o.dz - MT::kTable.dz[d];
       const std::int32_t dd = x * x + y * y + z * z;
       if (dd > r2_max_) continue;
+      const std::uint32_t n = grid_->neighbour(s, d);
+      if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
       if (!better(n, code_[n], dd, ref)) continue;
-      set_code(n, encode(x, y, z, dd), changed);
+      const std::uint8_t rank = rank_[base - cube_move_[d]];
+      set_code(n, static_cast<std::uint16_t>(static_cast<std::uint32_t>(dd) << 8U | rank), changed);
       push(n);
       if (rebuild_phase_ != 0) return;
     }
@@ -338,7 +358,7 @@ class DistanceField {
   // ---- raise: a cleared cell q takes the best valid obstacle of its
   // neighbours, then the correction offsets (pull_corrections) ----------------
   template <class F>
-  void pull(std::uint32_t q, F& changed) noexcept {
+  void pull(std::uint32_t q, bool with_corrections, F& changed) noexcept {
     if (grid_->blocked(q)) return;
     std::uint16_t best = code_[q];
     std::uint32_t best_ref = 0;
@@ -367,7 +387,7 @@ class DistanceField {
     pull_ref_ = best_ref;
     pull_k_ = 0;
     pull_cell_ = grid_->cell(q);
-    pull_active_ = corrections_n_ != 0;
+    pull_active_ = with_corrections && corrections_n_ != 0;
     if (!pull_active_) finish_pull(changed);
   }
 
@@ -411,12 +431,37 @@ class DistanceField {
 
   // ---- seeds -----------------------------------------------------------------
   template <class F>
+  void next_seed(F& changed) noexcept {
+    const std::uint32_t e = seeds_[seed_head_];
+    seed_head_ = seed_head_ + 1U == kSeedCapacity ? 0U : seed_head_ + 1U;
+    --seed_count_;
+    start_job(e & ~kFreedTag, (e & kFreedTag) != 0U, changed);
+  }
+
+  template <class F>
   void start_job(std::uint32_t o, bool freed, F& changed) noexcept {
     job_o_ = o;
     job_k_ = 0;
     job_cell_ = grid_->cell(o);
+    {
+      const Dims& dm = grid_->dims();
+      const std::int32_t r = radius_;
+      job_interior_ = job_cell_.x >= r && job_cell_.y >= r && job_cell_.x < dm.width - r &&
+                      job_cell_.y < dm.height - r &&
+                      (kDim == 2 || (job_cell_.z >= r && job_cell_.z < dm.depth - r));
+    }
     if (freed) {
-      job_ = Job::kScan;
+      // first look for obstacles within 2 r (Chebyshev) of o: if none, no
+      // cell this scan clears can need a correction offset
+      job_ = corrections_n_ != 0 && small_index_ ? Job::kRegion : Job::kScan;
+      job_corrections_ = corrections_n_ != 0;
+      const Dims& dm = grid_->dims();
+      const std::int32_t h = 2 * radius_;
+      region_lo_ =
+          Cell{max_(job_cell_.x - h, 0), max_(job_cell_.y - h, 0), max_(job_cell_.z - h, 0)};
+      region_hi_ = Cell{min_(job_cell_.x + h, dm.width - 1), min_(job_cell_.y + h, dm.height - 1),
+                        min_(job_cell_.z + h, dm.depth - 1)};
+      region_at_ = region_lo_;
       return;
     }
     if (!grid_->blocked(o)) return;  // freed again since: its own seed follows
@@ -428,19 +473,53 @@ class DistanceField {
   template <class F>
   void job_unit(F& changed) noexcept {
     const std::uint32_t end = job_k_ + kReadsPerUnit;
+    if (job_ == Job::kRegion) {
+      // kReadsPerUnit grid bits of the region, row by row
+      for (std::uint32_t k = 0; k < kReadsPerUnit; ++k) {
+        if (clean_valid_ && in_box(region_at_, clean_lo_, clean_hi_)) {
+          region_at_.x = clean_hi_.x;  // checked by an earlier seed: skip the run
+        } else {
+          const std::uint32_t i = grid_->index(region_at_);
+          if (i != job_o_ && grid_->blocked(i)) {
+            job_ = Job::kScan;  // an obstacle nearby: pulls check corrections
+            return;
+          }
+        }
+        if (++region_at_.x > region_hi_.x) {
+          region_at_.x = region_lo_.x;
+          if (++region_at_.y > region_hi_.y) {
+            region_at_.y = region_lo_.y;
+            if (++region_at_.z > region_hi_.z) {
+              job_corrections_ = false;  // none: the cleared cells skip them
+              job_ = Job::kScan;
+              clean_lo_ = region_lo_;  // free of obstacles until a cell is blocked
+              clean_hi_ = region_hi_;
+              clean_valid_ = true;
+              return;
+            }
+          }
+        }
+      }
+      return;
+    }
     if (job_ == Job::kScan) {
       // clear every cell whose reference is job_o_ (the cell at offset -w
       // from it holds the code of w)
       const bool reblocked = grid_->blocked(job_o_);
+      const bool interior = job_interior_;
       for (; job_k_ < ball_n_ && job_k_ < end; ++job_k_) {
         const Offset& w = ball_[job_k_];
-        const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
-        if (!inside(t)) continue;
+        if (!interior) {
+          const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
+          if (!inside(t)) continue;
+        }
         if (job_k_ == 0 && reblocked) continue;
         const std::uint32_t q = add(job_o_, storage_offset(w.dx, w.dy, w.dz));
-        if (code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
+        // o itself is always recomputed: while blocked it took no offers, and
+        // if its blocked seed came too late it never held 0
+        if (job_k_ != 0 && code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
         set_code(q, kFarCode, changed);
-        push(q | kPullTag);
+        push(q | kPullTag | (job_corrections_ ? 0U : kNoCorrectionTag));
         if (rebuild_phase_ != 0) return;
       }
       if (job_k_ >= ball_n_) job_ = Job::kNone;
@@ -465,6 +544,7 @@ class DistanceField {
   // ---- rebuild: reset every cell, then stamp every obstacle's ball -----------
   void start_rebuild() noexcept {
     clear_work();
+    clean_valid_ = false;
     seed_head_ = 0;
     seed_count_ = 0;
     rebuild_phase_ = 1;
@@ -529,6 +609,7 @@ class DistanceField {
   Offset* ball_ = nullptr;
   std::uint8_t* rank_ = nullptr;
   std::uint32_t start_[kMaxD2 + 2] = {};
+  std::int32_t cube_move_[kMoves] = {};  ///< rank-cube stride of each move
   std::uint32_t ball_n_ = 0;
   std::uint32_t corrections_n_ = 0;
   std::int32_t radius_ = 0;
@@ -550,6 +631,16 @@ class DistanceField {
   std::uint32_t job_o_ = 0;
   std::uint32_t job_k_ = 0;
   Cell job_cell_{};
+  bool job_corrections_ = true;
+  bool job_interior_ = false;  ///< the seed's r-box lies inside the grid
+  bool small_index_ = false;   ///< storage indices < 2^30 (kNoCorrectionTag usable)
+  Cell region_lo_{};
+  Cell region_hi_{};
+  Cell region_at_{};
+  // the last region found free of obstacles (valid until a cell is blocked)
+  bool clean_valid_ = false;
+  Cell clean_lo_{};
+  Cell clean_hi_{};
   // the pull in progress (its correction offsets)
   bool pull_active_ = false;
   std::uint32_t pull_q_ = 0;
