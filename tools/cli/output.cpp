@@ -24,9 +24,7 @@ json path_json(const std::vector<Cell>& path, int dim) {
   return a;
 }
 
-json metrics_json(const PlanRecord& p) {
-  if (!p.has_metrics) return nullptr;
-  const PathMetrics& m = p.metrics;
+json metrics_json(const PathMetrics& m) {
   json o = json::object();
   o["L"] = number(m.L);
   o["num"] = number(m.num);
@@ -39,8 +37,53 @@ json metrics_json(const PlanRecord& p) {
   return o;
 }
 
+json metrics_json(const PlanRecord& p) {
+  if (!p.has_metrics) return nullptr;
+  return metrics_json(p.metrics);
+}
+
+// "waypoints", "waypoint_metrics" and "waypoint_cost_increase" (relative to
+// the cell path flown the same way) of a plan, into o.
+void waypoints_json(json& o, const PlanRecord& p, int dim) {
+  o["waypoints"] = path_json(p.waypoints, dim);
+  if (!p.has_waypoint_metrics) {
+    o["waypoint_metrics"] = nullptr;
+    o["waypoint_cost_increase"] = nullptr;
+    return;
+  }
+  o["waypoint_metrics"] = metrics_json(p.waypoint_metrics);
+  const double ref = p.cells_flown_cost;
+  o["waypoint_cost_increase"] = number(ref > 0.0 ? p.waypoint_metrics.cost / ref - 1.0 : 0.0);
+}
+
 json plan_json(const PlanRecord& p, int dim) {
-  return json{{"path", path_json(p.path, dim)}, {"metrics", metrics_json(p)}};
+  json o = json{{"path", path_json(p.path, dim)}, {"metrics", metrics_json(p)}};
+  waypoints_json(o, p, dim);
+  return o;
+}
+
+json box_json(const Box& b, int dim) {
+  return json::array({path_json({b.lo}, dim)[0], path_json({b.hi}, dim)[0]});
+}
+
+// "[1, 1] [2, 2] ... (40 more) ... [17, 12] [18, 13]": the whole path up to
+// kPathShown cells, else its first and last kPathEnds cells.
+constexpr std::size_t kPathShown = 20;
+constexpr std::size_t kPathEnds = 6;
+std::string path_text(const std::vector<Cell>& path, int dim) {
+  std::string t;
+  auto add = [&](std::size_t i) {
+    if (!t.empty()) t += ' ';
+    t += format_cell(path[i], dim);
+  };
+  if (path.size() <= kPathShown) {
+    for (std::size_t i = 0; i < path.size(); ++i) add(i);
+    return t;
+  }
+  for (std::size_t i = 0; i < kPathEnds; ++i) add(i);
+  t += " ... (" + std::to_string(path.size() - 2 * kPathEnds) + " more) ...";
+  for (std::size_t i = path.size() - kPathEnds; i < path.size(); ++i) add(i);
+  return t;
 }
 
 std::string fmt(double v) {
@@ -52,6 +95,11 @@ std::string fmt(double v) {
 
 }  // namespace
 
+const char* const kMetricsLegend =
+    "(L length in cells; num cells with d <= r_max; turn turns in 45-degree units; S1 = num + L; "
+    "S2 = turn + L; energy of the path in the current; delta_sum paper current term; cost as "
+    "planned; docs/metrics.md)";
+
 json run_json(const RunResult& r) {
   // failed before the vehicle existed (arena refused, init): no paths at all
   if (r.executed.path.empty()) return error_json(run_status_name(r.status), r.error);
@@ -59,7 +107,8 @@ json run_json(const RunResult& r) {
   o["status"] = run_status_name(r.status);
   if (r.status != RunStatus::kOk) o["error"] = r.error;
   o["initial"] = plan_json(r.initial, r.dim);
-  o["executed"] = plan_json(r.executed, r.dim);
+  o["executed"] =
+      json{{"path", path_json(r.executed.path, r.dim)}, {"metrics", metrics_json(r.executed)}};
   json reps = json::array();
   for (const ReplanRecord& rp : r.replans) {
     json e = json::object();
@@ -69,9 +118,27 @@ json run_json(const RunResult& r) {
     e["micros"] = rp.micros;
     e["path"] = path_json(rp.plan.path, r.dim);
     e["metrics"] = metrics_json(rp.plan);
+    waypoints_json(e, rp.plan, r.dim);
+    if (rp.discovered >= 0) e["discovered"] = rp.discovered;
+    if (!rp.placed.empty()) {
+      json placed = json::array();
+      for (const Box& b : rp.placed) placed.push_back(box_json(b, r.dim));
+      e["placed"] = placed;
+    }
     reps.push_back(e);
   }
   o["replans"] = reps;
+  if (r.mission) {
+    const MissionTotals& t = r.totals;
+    json m = json::object();
+    m["replans"] = t.replans;
+    m["expansions"] = t.expansions;
+    m["micros"] = t.micros;
+    m["baseline_expansions"] = t.baseline_expansions;
+    m["baseline_micros"] = t.baseline_micros;
+    m["discovered"] = t.discovered;
+    o["mission"] = m;
+  }
   return o;
 }
 
@@ -117,6 +184,8 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
   }
   out << "executed  " << r.executed.path.size() << " cells (" << r.executed.path.size() - 1U
       << " moves)" << (r.status == RunStatus::kOk ? ", reached the goal" : ", stopped") << "\n";
+  out << "path      " << path_text(r.executed.path, s.dim)
+      << (r.executed.path.size() > kPathShown ? "  (all cells: --json)" : "") << "\n";
 
   out << "\n";
   char line[256];
@@ -136,11 +205,40 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
   for (std::size_t i = 0; i < r.replans.size(); ++i)
     row("replan " + std::to_string(i + 1), r.replans[i].plan);
   row("executed", r.executed);
+  out << kMetricsLegend << "\n";
   if (!r.unapplied_events.empty()) {
     out << "\nevents not applied ("
         << (r.status == RunStatus::kOk ? "the goal came first" : "the run stopped first") << "):";
     for (const std::size_t i : r.unapplied_events) {
       out << " " << s.events[i].field << " (after_moves " << s.events[i].after_moves << ")";
+    }
+    out << "\n";
+  }
+  if (!r.initial.waypoints.empty()) {
+    out << "\nwaypoints " << r.initial.waypoints.size() << " for " << r.initial.path.size()
+        << " cells (initial plan)";
+    if (r.initial.has_waypoint_metrics) {
+      out << ", flown L " << fmt(r.initial.waypoint_metrics.L) << ", cost "
+          << fmt(r.initial.waypoint_metrics.cost) << " vs " << fmt(r.initial.cells_flown_cost)
+          << " along the cells";
+    }
+    out << "\n";
+  }
+  if (r.mission) {
+    const MissionTotals& t = r.totals;
+    out << "mission   " << t.replans << " replans, " << t.discovered << " cells discovered, "
+        << t.expansions << " expansions, " << t.micros << " us\n";
+    out << "baseline  from scratch after every change: " << t.baseline_expansions << " expansions, "
+        << t.baseline_micros << " us";
+    if (t.micros > 0) {
+      out << " (" << fmt(static_cast<double>(t.baseline_micros) / static_cast<double>(t.micros))
+          << "x the time";
+      if (t.expansions > 0) {
+        out << ", "
+            << fmt(static_cast<double>(t.baseline_expansions) / static_cast<double>(t.expansions))
+            << "x the expansions";
+      }
+      out << ")";
     }
     out << "\n";
   }
