@@ -47,6 +47,8 @@ using Plain = auvplan::CellGraph<2, auvplan::LengthCost<2>>;
 class CountingGraph {
  public:
   static constexpr int kDims = 2;
+  static constexpr int kMoves = Plain::kMoves;
+  static constexpr int kHeadings = Plain::kHeadings;
   CountingGraph(const Plain& inner, std::vector<std::uint32_t>& expanded)
       : inner_(&inner), expanded_(&expanded) {}
 
@@ -57,6 +59,7 @@ class CountingGraph {
     inner_->for_each_goal(f);
   }
   Cell point(std::uint32_t s) const { return inner_->point(s); }
+  int heading_of(std::uint32_t s) const { return inner_->heading_of(s); }
   double heuristic(std::uint32_t a, std::uint32_t b) const { return inner_->heuristic(a, b); }
   double heuristic(const Cell& a, const Cell& b) const { return inner_->heuristic(a, b); }
   template <class F>
