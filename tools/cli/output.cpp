@@ -31,6 +31,11 @@ json metrics_json(const PathMetrics& m) {
   o["turn"] = number(m.turn);
   o["S1"] = number(m.S1);
   o["S2"] = number(m.S2);
+  o["S3"] = number(m.S3);
+  o["moves"] = number(m.moves);
+  o["S1_moves"] = number(m.S1_moves);
+  o["S2_moves"] = number(m.S2_moves);
+  o["S3_moves"] = number(m.S3_moves);
   o["energy"] = number(m.energy);
   o["delta_sum"] = number(m.delta_sum);
   o["cost"] = number(m.cost);
@@ -97,7 +102,8 @@ std::string fmt(double v) {
 
 const char* const kMetricsLegend =
     "(L length in cells; num cells with d <= r_max; turn turns in 45-degree units; S1 = num + L; "
-    "S2 = turn + L; energy of the path in the current; delta_sum paper current term; cost as "
+    "S2 = turn + L; S3 = num + turn + L; moves number of moves (--json adds S1/S2/S3 with L "
+    "counted in moves); energy of the path in the current; delta_sum paper current term; cost as "
     "planned; docs/metrics.md)";
 
 json run_json(const RunResult& r) {
@@ -189,16 +195,16 @@ std::string run_summary(const Scenario& s, const RunResult& r) {
 
   out << "\n";
   char line[256];
-  std::snprintf(line, sizeof line, "%-10s %9s %6s %8s %9s %9s %9s %9s %9s\n", "metrics", "L", "num",
-                "turn", "S1", "S2", "energy", "delta_sum", "cost");
+  std::snprintf(line, sizeof line, "%-10s %9s %6s %6s %8s %9s %9s %9s %9s %9s %9s\n", "metrics",
+                "L", "moves", "num", "turn", "S1", "S2", "S3", "energy", "delta_sum", "cost");
   out << line;
   auto row = [&](const std::string& name, const PlanRecord& p) {
     if (!p.has_metrics) return;
     const PathMetrics& m = p.metrics;
-    std::snprintf(line, sizeof line, "%-10s %9s %6s %8s %9s %9s %9s %9s %9s\n", name.c_str(),
-                  fmt(m.L).c_str(), fmt(m.num).c_str(), fmt(m.turn).c_str(), fmt(m.S1).c_str(),
-                  fmt(m.S2).c_str(), fmt(m.energy).c_str(), fmt(m.delta_sum).c_str(),
-                  fmt(m.cost).c_str());
+    std::snprintf(line, sizeof line, "%-10s %9s %6s %6s %8s %9s %9s %9s %9s %9s %9s\n",
+                  name.c_str(), fmt(m.L).c_str(), fmt(m.moves).c_str(), fmt(m.num).c_str(),
+                  fmt(m.turn).c_str(), fmt(m.S1).c_str(), fmt(m.S2).c_str(), fmt(m.S3).c_str(),
+                  fmt(m.energy).c_str(), fmt(m.delta_sum).c_str(), fmt(m.cost).c_str());
     out << line;
   };
   row("initial", r.initial);

@@ -163,6 +163,7 @@ class Runner {
       (void)path_metrics(planner_->grid(), planner_->cost(), pair, 2, heading, m);
       PathMetrics& e = r.executed.metrics;
       e.L += m.L;
+      e.moves += m.moves;
       e.turn += m.turn;
       e.energy += m.energy;
       e.delta_sum += m.delta_sum;
@@ -512,6 +513,10 @@ class Runner {
     PathMetrics& e = r.executed.metrics;
     e.S1 = e.num + e.L;
     e.S2 = e.turn + e.L;
+    e.S3 = e.num + e.turn + e.L;
+    e.S1_moves = e.num + e.moves;
+    e.S2_moves = e.turn + e.moves;
+    e.S3_moves = e.num + e.turn + e.moves;
     for (const auto& kv : pending) {
       for (const std::size_t i : kv.second) r.unapplied_events.push_back(i);
     }

@@ -385,6 +385,8 @@ void run_through_planner(const Dims& dims, double r_max, std::uint64_t seed) {
       }
     }
     if (rng.chance(0.3)) (void)p->plan();  // interleave searches with changes
+    // the planner repairs the field inside step(): finish the queued work
+    while (p->changes_pending()) (void)p->step(1000);
     int bad = 0;
     for (int z = 0; z < dims.depth; ++z) {
       for (int y = 0; y < dims.height; ++y) {
