@@ -24,6 +24,8 @@
 #include <memory>
 #include <vector>
 
+#include <time.h>
+
 #include <auvplan/core/arena.h>
 #include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
@@ -38,6 +40,20 @@ using namespace auvplan;
 using namespace auvplan::node;
 using Planner = GridPlanner<3, CostModel<3>, false>;
 using Node = PlannerNode<Planner>;
+
+// --cpu-time: whole ticks are measured in the thread's CPU time, so that
+// other jobs on a shared machine do not count (the default is the monotonic
+// wall clock). The node's own timing of single planner calls ("max call")
+// stays on the monotonic clock: the thread CPU clock is a system call, and
+// reading it around every set_blocked() would cost more than the call.
+bool g_cpu_time = false;
+
+std::uint64_t bench_now_ns() {
+  timespec ts{};
+  (void)clock_gettime(g_cpu_time ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ULL +
+         static_cast<std::uint64_t>(ts.tv_nsec);
+}
 
 // Scripted bus: a ring of frames to receive, every send accepted and counted.
 // final, and the hal interface has a protected destructor: no deletion
@@ -345,10 +361,10 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
           break;
       }
       const std::uint64_t planner_before = r.node->stats().planner_ns;
-      const auto t0 = std::chrono::steady_clock::now();
+      const std::uint64_t t0 = bench_now_ns();
       r.node->tick();
-      const auto t1 = std::chrono::steady_clock::now();
-      const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      const std::uint64_t t1 = bench_now_ns();
+      const double tick_us = static_cast<double>(t1 - t0) / 1000.0;
       us.push_back(tick_us);
       const double inside =
           static_cast<double>(r.node->stats().planner_ns - planner_before) / 1000.0;
@@ -391,18 +407,22 @@ int adversarial_main(int argc, char** argv) {
       opt.dim = static_cast<int>(r);
       continue;
     }
+    if (std::strcmp(argv[i], "--cpu-time") == 0) {
+      g_cpu_time = true;
+      continue;
+    }
     if (std::strcmp(argv[i], "--only") == 0 && i + 1 < argc) {
       opt.only = argv[++i];
       continue;
     }
     std::fprintf(stderr,
                  "usage: %s --adversarial [--ticks N] [--r-max 0..15] [--max-expansions N] "
-                 "[--max-rx N] [--only plain|greedy|lattice] [--dim 2|3] [--seed N]\n",
+                 "[--max-rx N] [--only plain|greedy|lattice] [--dim 2|3] [--seed N] [--cpu-time]\n",
                  argv[0]);
     return 1;
   }
-  std::printf("auvplan-node-tick-bench --adversarial: %u ticks per scenario, open water\n",
-              opt.ticks);
+  std::printf("auvplan-node-tick-bench --adversarial: %u ticks per scenario, open water, %s\n",
+              opt.ticks, g_cpu_time ? "thread CPU time" : "wall time");
   auto want = [&](const char* m, int d) {
     return (opt.only == nullptr || std::strcmp(opt.only, m) == 0) && (opt.dim == 0 || opt.dim == d);
   };
@@ -454,8 +474,10 @@ int main(int argc, char** argv) {
     }
     std::fprintf(
         stderr,
-        "usage: %s [--ticks N] [--max-expansions N] [--max-rx N] [--cell-budget N] [--seed N]\n",
-        argv[0]);
+        "usage: %s [--ticks N] [--max-expansions N] [--max-rx N] [--seed N]\n"
+        "       %s --adversarial [options]   (the worst input mixes per mode; --adversarial "
+        "--help)\n",
+        argv[0], argv[0]);
     return 1;
   }
 
