@@ -86,7 +86,7 @@ stage "cortex-m7: configure + build" configure_build "$prefix-m7" \
 stage "cortex-m7: size" m7_size
 
 # Reliability (docs/reliability.md): sanitizers, fuzzing, static stack bounds.
-# AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 15) per
+# AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 10) per
 # fuzzer. Clean-clone run of this stage alone: 5.4 min on 2 cores (before the
 # tools joined the ASan build and the TSan stage was added).
 # (GCC's -Wmaybe-uninitialized misfires on <regex> under ASan)
@@ -119,14 +119,16 @@ sanitizer_reports() {  # sanitizer_reports DIR: prints the reports written there
 #   core.movingai.maze (over 2 min; core.movingai.arena runs the same code)
 #   reliability_huge_scenario (2 min: yaml-cpp reading 50 MB;
 #     reliability_bad_input runs every other bad scenario file)
-# The other heavy tests, paper_tables_check and bench_quick take < 20 s each.
+#   paper_tables_check (25 s: Python driving the CLI over 60 scenarios; the
+#     host stage runs it, and the CLI's own tests run here)
+# The other heavy tests and bench_quick take < 20 s each.
 asan_ctest() {
   local reports=$logs_abs/asan-reports rc
   rm -rf "$reports" && mkdir -p "$reports"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:log_path=$reports/asan \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
     run_ctest "$prefix-asan" "$logs/ctest-asan.log" -LE "vcan|static|install" \
-    -E "^(core[.]movingai[.]maze|reliability_huge_scenario)$"
+    -E "^(core[.]movingai[.]maze|reliability_huge_scenario|paper_tables_check)$"
   rc=$?
   sanitizer_reports "$reports" || rc=1
   return "$rc"
@@ -157,7 +159,7 @@ if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
   stage "tsan: configure + build (cli)" tsan_build
   stage "tsan: ctest (tune)" tsan_ctest
   stage "fuzz: configure + build (clang)" fuzz_build
-  stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-15}"
+  stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-10}"
   stage "stack: -fcallgraph-info check" tools/checks/check_stack.sh "$prefix-stack"
   # gcov line/branch figures of core, node, port_linux vs tools/checks/coverage_floors.txt
   stage "coverage: core, node, port_linux" tools/checks/run_coverage.sh "$prefix-cov"

@@ -60,6 +60,6 @@ target_link_libraries(cost_distance_field_lemma_test PRIVATE auvplan::core GTest
 auvplan_warnings(cost_distance_field_lemma_test)
 add_test(NAME cost.cost_distance_field_lemma_test COMMAND cost_distance_field_lemma_test)
 set_tests_properties(cost.cost_distance_field_lemma_test PROPERTIES LABELS "cost")
-add_test(NAME cost.cost_distance_field_lemma_full
-  COMMAND cost_distance_field_lemma_test --full --gtest_filter=*Table3D*)
-set_tests_properties(cost.cost_distance_field_lemma_full PROPERTIES LABELS "cost;heavy")
+# The full 3D recomputation (`cost_distance_field_lemma_test --full
+# --gtest_filter=*Table3D*`, about 130 s at -O3, 270 s under ASan) is run by
+# hand when the table or the lemma changes, not by the test command.

@@ -52,11 +52,19 @@ class DistanceField {
   static constexpr std::uint32_t kSeedCapacity = 1024;
 
   /// floor(r_max) and floor(r_max^2) as the field uses them.
+  // init() refuses r_max outside [0, kMaxRadius] (and NaN); the sizes below
+  // are then those of the nearest valid value, so that bytes_required() is
+  // defined (no overflow) for any argument.
+  static constexpr double valid_r(double r_max) noexcept {
+    if (!(r_max >= 0.0)) return 0.0;  // negative or NaN
+    return r_max > kMaxRadius ? kMaxRadius : r_max;
+  }
   static constexpr std::int32_t radius_of(double r_max) noexcept {
-    return static_cast<std::int32_t>(r_max);
+    return static_cast<std::int32_t>(valid_r(r_max));
   }
   static constexpr std::int32_t r2_of(double r_max) noexcept {
-    return static_cast<std::int32_t>(r_max * r_max + 1e-9);
+    const double r = valid_r(r_max);
+    return static_cast<std::int32_t>(r * r + 1e-9);
   }
   /// Lattice offsets with squared length <= floor(r_max^2): the ball table.
   static constexpr std::uint32_t ball_count(double r_max) noexcept {
