@@ -103,8 +103,8 @@ put("scenario", "vortex.yaml", "grid: {size: [10, 10]}\nstart: [0, 0]\ngoal: [9,
 put("scenario", "bad_syntax.yaml", "grid: {size: [15, 15}\nstart: [1, 1]\n")
 
 # ---- movingai: map NUL scen
-small_map = open(os.path.join(TOP, "tests", "tools", "data6", "small.map")).read()
-small_scen = open(os.path.join(TOP, "tests", "tools", "data6", "small.map.scen")).read().replace("small.map", "f.map")
+small_map = open(os.path.join(TOP, "tests", "tools", "movingai_small", "small.map")).read()
+small_scen = open(os.path.join(TOP, "tests", "tools", "movingai_small", "small.map.scen")).read().replace("small.map", "f.map")
 put("movingai", "small", small_map + "\0" + small_scen)
 put("movingai", "header_only", "type octile\nheight 2\nwidth 3\nmap\n...\n.@.\n\0version 1\n0 f.map 3 2 0 0 2 1 2.41421356\n")
 put("movingai", "crlf", small_map.replace("\n", "\r\n") + "\0" + small_scen)

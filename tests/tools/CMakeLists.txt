@@ -2,15 +2,15 @@
 # runs of the bundled scenarios and a table of broken inputs (both drive the
 # real binary; the golden test also links the scenario library to re-check
 # the runs independently), the tool subcommands (plot, export, current
-# import, movingai, tune; data in data6/, fixtures made in the tests) and the
+# import, movingai, tune; data in movingai_small/, fixtures made in the tests) and the
 # NetCDF classic header check (with libnetcdf, found once in
-# tools/cli/tools6.cmake, it also opens what the check accepts).
+# tools/cli/host_dependencies.cmake, it also opens what the check accepts).
 if(NOT TARGET auvplan)
   return()
 endif()
 
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(tools_test golden_test.cpp bad_input_test.cpp tools6_test.cpp
+add_executable(tools_test golden_test.cpp bad_input_test.cpp movingai_export_plot_test.cpp
   current_import_test.cpp tune_test.cpp netcdf_header_check_test.cpp cli_messages_test.cpp
   run_example_test.cpp)
 target_link_libraries(tools_test PRIVATE auvplan_scenario auvplan_port_linux GTest::gtest_main

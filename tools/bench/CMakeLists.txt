@@ -1,4 +1,4 @@
-# auvplan-bench (and `auvplan bench`): the issue-5 workload set, scaling curve
+# auvplan-bench (and `auvplan bench`): the benchmark workload set, scaling curve
 # and from-scratch baseline; plain C++ with std::chrono. docs/performance.md.
 #   cmake --build BUILD --target auvplan-bench && BUILD/tools/bench/auvplan-bench --json bench.json
 get_filename_component(AUVPLAN_BENCH_MOVINGAI_DIR

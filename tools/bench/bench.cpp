@@ -1,4 +1,4 @@
-// The issue-5 benchmark: fixed, seeded workloads; first plan, three replan
+// The benchmark: fixed, seeded workloads; first plan, three replan
 // scenarios against a from-scratch baseline in the same run, step(n) slice
 // times, memory and queue high-water; a scaling curve. See
 // docs/performance.md for what each figure means and how to reproduce it.

@@ -1,4 +1,4 @@
-// `auvplan bench` / auvplan-bench: the fixed, seeded workload set of issue 5
+// `auvplan bench` / auvplan-bench: the fixed, seeded benchmark workload set
 // (docs/performance.md). Host tool: allocates, prints, writes JSON.
 #pragma once
 

@@ -1,4 +1,4 @@
-// auvplan-bench: the issue-5 benchmark as its own program (also `auvplan bench`).
+// auvplan-bench: the benchmark as its own program (also `auvplan bench`).
 #include <string>
 #include <vector>
 

@@ -9,7 +9,7 @@ add_library(auvplan_scenario STATIC
   output.cpp
   output_file.cpp
   plan_command.cpp
-  # issue 6: plots, export, current import, Moving AI check, tuner
+  # plots, export, current import, Moving AI check, tuner
   progress.cpp
   map_data.cpp
   current_file.cpp
@@ -27,7 +27,7 @@ target_link_libraries(auvplan_scenario
   PRIVATE yaml-cpp)
 target_compile_features(auvplan_scenario PUBLIC cxx_std_17)
 auvplan_warnings(auvplan_scenario)
-include(tools6.cmake)
+include(host_dependencies.cmake)
 
 add_executable(auvplan main.cpp)
 # auvplan::panic (core asserts) comes from the Linux port.

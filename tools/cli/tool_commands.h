@@ -1,4 +1,4 @@
-// The issue-6 subcommands of `auvplan` (plots, VTK export, current import,
+// The tool subcommands of `auvplan` (plots, VTK export, current import,
 // Moving AI check, tuner). Same contract as commands.h: each takes the
 // arguments after its name and returns the exit code (DESIGN section 5:
 // 0 ok, 2 no path / not all matched, 3 invalid input, 4 capacity exceeded;

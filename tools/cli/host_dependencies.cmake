@@ -1,4 +1,4 @@
-# Issue-6 extras of auvplan_scenario: libnetcdf for `auvplan current import`
+# Host dependencies of auvplan_scenario: libnetcdf for `auvplan current import`
 # (Debian 12 ships netcdf.pc but no CMake package; without it the command
 # says so and exits 3), threads for `tune`, and the plot script's location.
 find_package(PkgConfig QUIET)

@@ -1,4 +1,4 @@
-// Tests of the issue-6 subcommands (docs/tools.md): `movingai` on the
+// Tests of the movingai, export and plot subcommands (docs/tools.md): `movingai` on the
 // shared benchmark set and on broken files, `export --vtk` read back and
 // checked against independently computed values, and `plot` producing a
 // PNG/SVG of the requested size (header and dimensions, not pixels).
@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-const fs::path kData = fs::path(AUVPLAN_SOURCE_DIR) / "tests" / "tools" / "data6";
+const fs::path kData = fs::path(AUVPLAN_SOURCE_DIR) / "tests" / "tools" / "movingai_small";
 const fs::path kMovingAi = fs::path(AUVPLAN_SOURCE_DIR) / ".." / "shared" / "data" / "movingai";
 
 fs::path scratch(const std::string& name) { return scratch_dir() / name; }
