@@ -17,8 +17,9 @@
 #      reports go to stderr only: GCC's ASan+UBSan runtime ignores UBSan's
 #      log_path.)
 # Every stage runs even if an earlier one failed; the exit status is non-zero
-# if any failed. Build directories: build/, build-aarch64/, build-m7/,
-# build-asan/, build-tsan/, build-fuzz/, build-stack/, logs in build-logs/
+# if any failed. Build directories: build/, build-tidy/ (configure only),
+# build-aarch64/, build-m7/, build-asan/, build-tsan/, build-fuzz/,
+# build-stack/, build-cov/, logs in build-logs/
 # (AUVPLAN_BUILD_PREFIX=xyz uses xyz/, xyz-aarch64/, ... instead).
 set -uo pipefail
 
@@ -55,9 +56,15 @@ stage() {  # stage NAME COMMAND...: run, time and record one stage
   return 0
 }
 
+# Unity builds (each target's sources compiled as one unit, 16 at a time):
+# GoogleTest, Eigen and the planner templates are parsed and instantiated
+# once per target instead of once per file; about half the compile time.
+# Static checks read a separate, configure-only compile database with one
+# entry per file ($prefix-tidy).
+unity=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16)
 configure_build() {  # configure_build DIR CMAKE_ARGS...
   local dir=$1; shift
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" &&
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${unity[@]}" "$@" &&
     cmake --build "$dir" -j "$jobs"
 }
 
@@ -75,9 +82,15 @@ m7_size() {
   arm-none-eabi-size --format=berkeley "$elf"
 }
 
-stage "host: configure + build" configure_build "$prefix" -DCMAKE_EXPORT_COMPILE_COMMANDS=ON
+static_checks() {  # compile database of the host configuration, one entry per source file
+  cmake -S . -B "$prefix-tidy" -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+    >"$logs/tidy-configure.log" 2>&1 || { cat "$logs/tidy-configure.log"; return 1; }
+  tools/checks/run_static_checks.sh "$prefix-tidy"
+}
+
+stage "host: configure + build" configure_build "$prefix"
 stage "host: ctest" run_ctest "$prefix" "$logs/ctest-host.log"
-stage "static checks" tools/checks/run_static_checks.sh "$prefix"
+stage "static checks" static_checks
 stage "aarch64: configure + build" configure_build "$prefix-aarch64" \
   -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/aarch64-linux-gnu.cmake -DAUVPLAN_BUILD_TOOLS=OFF
 stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE "vcan|heavy"
@@ -138,7 +151,7 @@ asan_ctest() {
 # the CLI is built under TSan; the host build's tools_tune (its test binary
 # only runs the CLI) drives it through AUVPLAN_TEST_CLI, on 2 threads.
 tsan_build() {
-  cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${san_build_flags[@]}" \
+  cmake -S . -B "$prefix-tsan" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${unity[@]}" "${san_build_flags[@]}" \
     "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" -DAUVPLAN_BUILD_TESTS=OFF &&
     cmake --build "$prefix-tsan" -j "$jobs" --target auvplan
 }

@@ -41,7 +41,7 @@ class Fixture {
   Status status_ = Status::kNotInitialised;
 };
 
-std::vector<Cell> path_of(const GridPlanner<2>& p) {
+std::vector<Cell> path_cells(const GridPlanner<2>& p) {
   std::vector<Cell> cells;
   for (std::uint32_t k = 0; k < p.path_size(); ++k) cells.push_back(p.path_cell(k));
   return cells;
@@ -106,7 +106,7 @@ TEST(BadInput, StartAndGoalOutOfRangeChangeNothing) {
   ASSERT_EQ(p.set_goal(Cell{9, 5, 0}), Status::kOk);
   ASSERT_EQ(p.set_start(Cell{0, 0, 0}), Status::kOk);
   ASSERT_EQ(p.plan(), Status::kOk);
-  const std::vector<Cell> before = path_of(p);
+  const std::vector<Cell> before = path_cells(p);
   const double cost = p.start_cost();
   const Cell outside[] = {{-1, 0, 0}, {10, 0, 0}, {0, -1, 0}, {0, 6, 0},
                           {0, 0, 1},  {0, 0, -1}, {10, 6, 0}, {-5, -5, 0}};
@@ -117,7 +117,7 @@ TEST(BadInput, StartAndGoalOutOfRangeChangeNothing) {
   // nothing changed: no restart, no new start
   EXPECT_EQ(p.step(1), Status::kOk);
   EXPECT_EQ(p.stats().search.last_step_expansions, 0U);
-  EXPECT_EQ(path_of(p), before);
+  EXPECT_EQ(path_cells(p), before);
   EXPECT_EQ(p.start_cost(), cost);
 
   Fixture<3> fx3(Dims{4, 5, 6});
@@ -145,16 +145,16 @@ TEST(BadInput, StartOrGoalBlocked) {
   ASSERT_EQ(p.set_goal(Cell{8, 8, 0}), Status::kOk);
   ASSERT_EQ(p.set_start(Cell{1, 1, 0}), Status::kOk);
   ASSERT_EQ(p.plan(), Status::kOk);
-  const std::vector<Cell> before = path_of(p);
+  const std::vector<Cell> before = path_cells(p);
 
   ASSERT_EQ(p.set_blocked(Cell{1, 1, 0}, true), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kStartBlocked);
-  EXPECT_EQ(path_of(p), before);
+  EXPECT_EQ(path_cells(p), before);
   ASSERT_EQ(p.set_blocked(Cell{8, 8, 0}, true), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kStartBlocked);  // the start is checked first
   ASSERT_EQ(p.set_blocked(Cell{1, 1, 0}, false), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kGoalBlocked);
-  EXPECT_EQ(path_of(p), before);
+  EXPECT_EQ(path_cells(p), before);
   ASSERT_EQ(p.set_blocked(Cell{8, 8, 0}, false), Status::kOk);
   ASSERT_EQ(p.plan(), Status::kOk);
   EXPECT_NEAR(p.start_cost(), 7.0 * std::sqrt(2.0), 1e-9);
@@ -221,12 +221,12 @@ TEST(BadInput, UnreachableGoal) {
   ASSERT_EQ(p.set_goal(Cell{11, 3, 0}), Status::kOk);
   ASSERT_EQ(p.set_start(Cell{0, 3, 0}), Status::kOk);
   ASSERT_EQ(p.plan(), Status::kOk);
-  const std::vector<Cell> before = path_of(p);
+  const std::vector<Cell> before = path_cells(p);
   // a wall across the map
   ASSERT_EQ(p.set_box(Cell{6, -10, 0}, Cell{6, 20, 0}, true), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kNoPath);
   EXPECT_EQ(p.start_cost(), auvplan::kInfinity);
-  EXPECT_EQ(path_of(p), before);  // the last consistent path, as documented
+  EXPECT_EQ(path_cells(p), before);  // the last consistent path, as documented
   // a gap that only a corner-cutting planner could use is no gap: column 5
   // blocked at y 0..2, column 6 at y 3..6; the only crossing is the diagonal
   // (5,3) -> (6,2), whose unit box holds (5,2) and (6,3)
@@ -234,7 +234,7 @@ TEST(BadInput, UnreachableGoal) {
   ASSERT_EQ(p.set_box(Cell{5, 0, 0}, Cell{5, 2, 0}, true), Status::kOk);
   ASSERT_EQ(p.set_box(Cell{6, 3, 0}, Cell{6, 6, 0}, true), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kNoPath);
-  EXPECT_EQ(path_of(p), before);
+  EXPECT_EQ(path_cells(p), before);
   ASSERT_EQ(p.set_blocked(Cell{6, 3, 0}, false), Status::kOk);
   EXPECT_EQ(p.plan(), Status::kOk);
 

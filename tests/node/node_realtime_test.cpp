@@ -28,10 +28,10 @@ using Planner3 = GridPlanner<3, CostModel<3>, false>;
 using Planner2 = GridPlanner<2, CostModel<2>, false>;
 
 template <class P, std::size_t kQ = 64>
-struct Rig {
+struct RealtimeRig {
   using Node = PlannerNode<P, kQ>;
 
-  explicit Rig(Dims dims, NodeConfig cfg = NodeConfig{}, CostParams cp = CostParams{}) {
+  explicit RealtimeRig(Dims dims, NodeConfig cfg = NodeConfig{}, CostParams cp = CostParams{}) {
     PlannerConfig pc;
     pc.dims = dims;
     mem.resize(P::bytes_required(pc, cp));
@@ -82,7 +82,7 @@ struct Rig {
     }
   }
   // Ticks (with a fresh position every 10) until path_valid; the count.
-  int ticks_to_path_valid(const Cell& at, int max_ticks, void (*extra)(Rig&) = nullptr) {
+  int ticks_to_path_valid(const Cell& at, int max_ticks, void (*extra)(RealtimeRig&) = nullptr) {
     for (int i = 1; i <= max_ticks; ++i) {
       if (i % 10 == 0) position(at);
       if (extra != nullptr) extra(*this);
@@ -105,7 +105,7 @@ struct Rig {
 // Old node: Goal and Command shared the 64-entry FIFO with obstacle
 // reports, so a burst of reports dropped them.
 TEST(NodeRealtime, FullObstacleFifoNeverDropsGoalOrCommand) {
-  Rig<Planner3, 8> r(Dims{24, 24, 8});
+  RealtimeRig<Planner3, 8> r(Dims{24, 24, 8});
   r.goal({20, 20, 4});
   r.position({2, 2, 4});
   ASSERT_GT(r.ticks_to_path_valid({2, 2, 4}, 500), 0);
@@ -137,10 +137,10 @@ TEST(NodeRealtime, UnchangedUniformCurrentChangesNothing) {
   cp.model = CurrentModel::kEnergy;
   cp.a = 1.0;
   cp.uniform_current = Vec3(0.5, -0.25, 0.0);
-  auto flood = [](Rig<Planner3>& rig) { rig.uniform_current(0.5F, -0.25F); };
-  Rig<Planner3> quiet(Dims{48, 48, 8}, NodeConfig{}, cp);
-  Rig<Planner3> noisy(Dims{48, 48, 8}, NodeConfig{}, cp);
-  for (Rig<Planner3>* r : {&quiet, &noisy}) {
+  auto flood = [](RealtimeRig<Planner3>& rig) { rig.uniform_current(0.5F, -0.25F); };
+  RealtimeRig<Planner3> quiet(Dims{48, 48, 8}, NodeConfig{}, cp);
+  RealtimeRig<Planner3> noisy(Dims{48, 48, 8}, NodeConfig{}, cp);
+  for (RealtimeRig<Planner3>* r : {&quiet, &noisy}) {
     r->goal({45, 40, 6});
     r->position({1, 2, 1});
   }
@@ -162,7 +162,7 @@ TEST(NodeRealtime, UnchangedUniformCurrentChangesNothing) {
 // Old node: Command clear walked every cell of the grid (1 unit each), so
 // on a large grid it took tens of ticks, or one huge tick with a big budget.
 TEST(NodeRealtime, ClearWalksOnlyTheReportedBoxes) {
-  Rig<Planner2> r(Dims{256, 256, 1});
+  RealtimeRig<Planner2> r(Dims{256, 256, 1});
   r.goal({250, 5, 0});
   r.position({5, 5, 0});
   ASSERT_GT(r.ticks_to_path_valid({5, 5, 0}, 500), 0);
@@ -179,7 +179,7 @@ TEST(NodeRealtime, ClearWalksOnlyTheReportedBoxes) {
 // Old node: the receive time was the tick time, so a backlog of old
 // positions (stamped seconds ago by the kernel) looked fresh.
 TEST(NodeRealtime, StalenessUsesTheReceiveTimestamps) {
-  Rig<Planner3> r(Dims{16, 16, 4});
+  RealtimeRig<Planner3> r(Dims{16, 16, 4});
   r.clock.set_ns(100000000000ULL);  // 100 s: room for stamps in the past
   r.goal({14, 12, 2});
   r.position({1, 2, 1});
@@ -221,7 +221,7 @@ TEST(NodeRealtime, TickWorkFollowsTheBudgetWhateverRmax) {
     CostParams cp;
     cp.c = 0.5;
     cp.r_max = r_max;
-    Rig<Counted> r(Dims{32, 32, 12}, NodeConfig{}, cp);
+    RealtimeRig<Counted> r(Dims{32, 32, 12}, NodeConfig{}, cp);
     r.goal({29, 29, 6});
     r.position({2, 2, 6});
     ASSERT_GT(r.ticks_to_path_valid({2, 2, 6}, 5000), 0);

@@ -14,6 +14,8 @@
 #include "cli_runner.h"
 
 namespace auvplan::cli::test {
+namespace bad_input_test {  // this file's helpers: one unit with the folder's other tests in unity
+                            // builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -381,4 +383,5 @@ TEST(CliCommandLine, HelpAndUsage) {
 }
 
 }  // namespace
+}  // namespace bad_input_test
 }  // namespace auvplan::cli::test

@@ -15,6 +15,8 @@
 #include "cli_runner.h"
 
 namespace auvplan::cli::test {
+namespace cli_messages_test {  // this file's helpers: one unit with the folder's other tests in
+                               // unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -230,4 +232,5 @@ TEST(CliMessages, PlotEventLayerOnlyEventsThatFired) {
 }
 
 }  // namespace
+}  // namespace cli_messages_test
 }  // namespace auvplan::cli::test

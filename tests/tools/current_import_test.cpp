@@ -20,6 +20,8 @@
 #include "nc_fixtures.h"
 
 namespace auvplan::cli::test {
+namespace current_import_test {  // this file's helpers: one unit with the folder's other tests in
+                                 // unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -561,4 +563,5 @@ TEST(CurrentImportHostile, LimitOptionsAreChecked) {
 }
 
 }  // namespace
+}  // namespace current_import_test
 }  // namespace auvplan::cli::test

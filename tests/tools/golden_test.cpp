@@ -24,6 +24,8 @@
 #include "scenario.h"
 
 namespace auvplan::cli::test {
+namespace golden_test {  // this file's helpers: one unit with the folder's other tests in unity
+                         // builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -338,4 +340,5 @@ TEST(CliGolden, MainJobScenarioReplans) {
 }
 
 }  // namespace
+}  // namespace golden_test
 }  // namespace auvplan::cli::test

@@ -34,6 +34,8 @@
 #endif
 
 namespace auvplan::cli::test {
+namespace missions_test {  // this file's helpers: one unit with the folder's other tests in unity
+                           // builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -605,4 +607,5 @@ TEST(Missions, BadMissionInput) {
 }
 
 }  // namespace
+}  // namespace missions_test
 }  // namespace auvplan::cli::test

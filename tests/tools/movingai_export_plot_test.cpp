@@ -17,6 +17,8 @@
 #include "cli_runner.h"
 
 namespace auvplan::cli::test {
+namespace movingai_export_plot_test {  // this file's helpers: one unit with the folder's other
+                                       // tests in unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -355,4 +357,5 @@ TEST(Plot, Errors) {
 }
 
 }  // namespace
+}  // namespace movingai_export_plot_test
 }  // namespace auvplan::cli::test

@@ -26,6 +26,8 @@
 #endif
 
 namespace auvplan::cli::test {
+namespace netcdf_header_check_test {  // this file's helpers: one unit with the folder's other tests
+                                      // in unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -485,4 +487,5 @@ TEST(NetcdfHeaderCheck, LongHeaderReadInSteps) {
 }
 
 }  // namespace
+}  // namespace netcdf_header_check_test
 }  // namespace auvplan::cli::test

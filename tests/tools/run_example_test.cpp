@@ -12,6 +12,8 @@
 #include "cli_runner.h"
 
 namespace auvplan::cli::test {
+namespace run_example_test {  // this file's helpers: one unit with the folder's other tests in
+                              // unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -55,4 +57,5 @@ TEST(RunExample, JsonAloneOnStdout) {
 }
 
 }  // namespace
+}  // namespace run_example_test
 }  // namespace auvplan::cli::test

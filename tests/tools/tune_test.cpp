@@ -13,6 +13,8 @@
 #include "cli_runner.h"
 
 namespace auvplan::cli::test {
+namespace tune_test {  // this file's helpers: one unit with the folder's other tests in unity
+                       // builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -114,4 +116,5 @@ TEST(Tune, Errors) {
 }
 
 }  // namespace
+}  // namespace tune_test
 }  // namespace auvplan::cli::test

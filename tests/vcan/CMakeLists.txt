@@ -16,7 +16,10 @@ function(auvplan_vcan_test name target script)
   add_test(NAME ${name}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
             ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:${target}> ${ARGN})
-  set_tests_properties(${name} PROPERTIES LABELS "vcan" TIMEOUT 400 RUN_SERIAL TRUE)
+  # One VM at a time (RESOURCE_LOCK), the other tests beside it: the guest's
+  # one vCPU is one host thread, so a 2-core machine runs a VM and a test.
+  set_tests_properties(${name} PROPERTIES LABELS "vcan" TIMEOUT 400 RESOURCE_LOCK vcan_vm
+                                   COST 1000)  # started first: the longest chain
 endfunction()
 
 # SocketCanBus against vcan0: filters, kernel timestamps, error frames, drops.

@@ -32,7 +32,7 @@ command -v gcovr >/dev/null || { echo "$0: gcovr not found (apt-get install gcov
 
 t0=$SECONDS
 mkdir -p "$dir"
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DAUVPLAN_BUILD_TOOLS=OFF \
+cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=Release -DAUVPLAN_BUILD_TOOLS=OFF -DCMAKE_UNITY_BUILD=ON \
   "-DCMAKE_CXX_FLAGS_RELEASE=-O0 -DNDEBUG" "-DCMAKE_C_FLAGS_RELEASE=-O0 -DNDEBUG" \
   "-DCMAKE_CXX_FLAGS=--coverage" "-DCMAKE_C_FLAGS=--coverage" \
   "-DCMAKE_EXE_LINKER_FLAGS=--coverage" >"$dir/coverage-configure.log" 2>&1 ||

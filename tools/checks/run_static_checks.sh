@@ -2,7 +2,8 @@
 # Static checks, each failing the script on any finding:
 #   1. clang-format --dry-run --Werror on every C++ source of ours
 #   2. clang-tidy (.clang-tidy) on core/, node/, port_linux/ and tools/ sources,
-#      using the compile_commands.json of a host build
+#      using the compile_commands.json of a host configuration (one entry
+#      per source file: not a unity build); tools/ without clang-analyzer
 #   3. cppcheck on the same sources
 # Usage: tools/checks/run_static_checks.sh [BUILD_DIR]   (default: build)
 # Check names and reasons for what is off: docs/static_checks.md
@@ -55,10 +56,21 @@ else
   failed+=(clang-format)
 fi
 
-echo "== clang-tidy (${#units[@]} translation units, $jobs jobs)"
+# The path-sensitive clang-analyzer checks run on the vehicle code (core,
+# node, port_linux); the host tools get every other check. In a tools unit
+# the analyzer spends 80 % of clang-tidy's time walking yaml-cpp, JSON and
+# NetCDF templates (run.cpp: 39 s with it, 8 s without); the tools run
+# under ASan+UBSan, TSan and libFuzzer instead.
+tidy_one() {  # tidy_one FILE
+  local extra=()
+  case $1 in tools/*) extra=(--checks=-clang-analyzer-*) ;; esac
+  clang-tidy -p "$build" --quiet --extra-arg=-Wno-unknown-warning-option "${extra[@]}" "$1"
+}
+export -f tidy_one
+export build
+echo "== clang-tidy (${#units[@]} translation units, $jobs jobs; clang-analyzer on core, node, port_linux)"
 if printf '%s\n' "${units[@]}" |
-    xargs -r -P "$jobs" -n 1 clang-tidy -p "$build" --quiet \
-      --extra-arg=-Wno-unknown-warning-option 2>&1 |
+    xargs -r -P "$jobs" -n 1 bash -c 'tidy_one "$0"' 2>&1 |
     grep -vE '^[0-9]+ warnings? (and [0-9]+ errors? )?generated\.$|^Suppressed [0-9]+ warnings|^Use -header-filter|^Error while processing'; \
    [ "${PIPESTATUS[1]}" -eq 0 ]; then
   echo "clang-tidy: clean"

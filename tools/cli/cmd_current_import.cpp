@@ -41,7 +41,7 @@
 namespace auvplan::cli {
 namespace {
 
-const char* const kHelp =
+const char* const kCurrentImportHelp =
     "usage: auvplan current import FILE.nc --grid SCENARIO --origin LAT,LON\n"
     "                              --cell-size METRES -o FIELD.txt\n"
     "                              [--u VAR] [--v VAR] [--w VAR] [--time T]\n"
@@ -803,11 +803,11 @@ std::string temp_output_path(const std::string& out) {
 
 int current_command(const std::vector<std::string>& args) {
   if (args.empty() || args[0] == "-h" || args[0] == "--help") {
-    std::cout << kHelp;
+    std::cout << kCurrentImportHelp;
     return args.empty() ? kExitUsage : 0;
   }
   if (args[0] != "import") {
-    std::cerr << "auvplan current: unknown subcommand '" << args[0] << "'\n" << kHelp;
+    std::cerr << "auvplan current: unknown subcommand '" << args[0] << "'\n" << kCurrentImportHelp;
     return kExitUsage;
   }
 #ifndef AUVPLAN_HAVE_NETCDF
@@ -815,16 +815,16 @@ int current_command(const std::vector<std::string>& args) {
   return 3;
 #else
   Options o;
-  bool json = false;
+  bool as_json = false;
   bool have_origin = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kCurrentImportHelp;
       return 0;
     }
     if (a == "--json") {
-      json = true;
+      as_json = true;
       continue;
     }
     const bool takes = a == "--u" || a == "--v" || a == "--w" || a == "--time" ||
@@ -855,7 +855,7 @@ int current_command(const std::vector<std::string>& args) {
       continue;
     }
     if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan current import: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan current import: unknown option " << a << "\n" << kCurrentImportHelp;
       return kExitUsage;
     }
     if (!o.nc.empty()) {
@@ -866,7 +866,7 @@ int current_command(const std::vector<std::string>& args) {
   }
   if (o.nc.empty() || o.grid.empty() || o.out.empty() || !have_origin || o.cell <= 0.0) {
     std::cerr << "auvplan current import: need FILE.nc, --grid, --origin, --cell-size and -o\n"
-              << kHelp;
+              << kCurrentImportHelp;
     return kExitUsage;
   }
   if (std::fabs(o.lat0) >= 89.0) {
@@ -886,14 +886,14 @@ int current_command(const std::vector<std::string>& args) {
   if (r.code != 0) {
     (void)std::remove(o.write_to.c_str());
     std::cerr << r.text << "\n";
-    if (json) {
+    if (as_json) {
       nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", r.text}};
       std::cout << json_text(j) << "\n";
     }
     return 3;
   }
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.text);
-  if (json) {
+  if (as_json) {
     std::cout << json_text(j) << "\n";
   } else {
     std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "

@@ -18,7 +18,7 @@
 namespace auvplan::cli {
 namespace {
 
-const char* const kHelp =
+const char* const kExportHelp =
     "usage: auvplan export SCENARIO [--vtk OUT.vtk] [--json-map OUT.json]\n"
     "\n"
     "Plans and executes SCENARIO, then writes\n"
@@ -43,7 +43,7 @@ int export_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kExportHelp;
       return 0;
     }
     if (a == "--vtk" || a == "--json-map") {
@@ -53,7 +53,7 @@ int export_command(const std::vector<std::string>& args) {
       }
       (a == "--vtk" ? vtk : json_map) = args[++i];
     } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan export: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan export: unknown option " << a << "\n" << kExportHelp;
       return kExitUsage;
     } else if (file.empty()) {
       file = a;
@@ -63,7 +63,7 @@ int export_command(const std::vector<std::string>& args) {
     }
   }
   if (file.empty() || (vtk.empty() && json_map.empty())) {
-    std::cerr << "auvplan export: need SCENARIO and --vtk or --json-map\n" << kHelp;
+    std::cerr << "auvplan export: need SCENARIO and --vtk or --json-map\n" << kExportHelp;
     return kExitUsage;
   }
   // Checked before the run: the reason, and no long run for nothing.

@@ -27,7 +27,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-const char* const kHelp =
+const char* const kMovingaiHelp =
     "usage: auvplan movingai MAP SCEN [--json]\n"
     "\n"
     "Runs every instance of the Moving AI scenario file SCEN on MAP with\n"
@@ -199,20 +199,20 @@ int movingai_command(const std::vector<std::string>& args) {
   std::vector<std::string> files;
   for (const std::string& a : args) {
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kMovingaiHelp;
       return 0;
     }
     if (a == "--json") {
       as_json = true;
     } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan movingai: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan movingai: unknown option " << a << "\n" << kMovingaiHelp;
       return kExitUsage;
     } else {
       files.push_back(a);
     }
   }
   if (files.size() != 2) {
-    std::cerr << "auvplan movingai: expected MAP and SCEN\n" << kHelp;
+    std::cerr << "auvplan movingai: expected MAP and SCEN\n" << kMovingaiHelp;
     return kExitUsage;
   }
   Map map;

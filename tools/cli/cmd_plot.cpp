@@ -32,7 +32,7 @@ using json = nlohmann::ordered_json;
 /// matplotlib or numpy (1: it could not draw or write; its message says why).
 constexpr int kPlotScriptNoModules = 4;
 
-const char* const kHelp =
+const char* const kPlotHelp =
     "usage: auvplan plot SCENARIO -o OUT.png|OUT.svg [--size WxH] [--dpi N] [--title T]\n"
     "\n"
     "Plans and executes SCENARIO and draws it: 2D maps with obstacles, the\n"
@@ -103,7 +103,7 @@ int plot_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kPlotHelp;
       return 0;
     }
     if (a == "-o" || a == "--size" || a == "--dpi" || a == "--title") {
@@ -114,7 +114,7 @@ int plot_command(const std::vector<std::string>& args) {
       const std::string& v = args[++i];
       (a == "-o" ? out : a == "--size" ? size : a == "--dpi" ? dpi : title) = v;
     } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan plot: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan plot: unknown option " << a << "\n" << kPlotHelp;
       return kExitUsage;
     } else if (file.empty()) {
       file = a;
@@ -127,7 +127,7 @@ int plot_command(const std::vector<std::string>& args) {
     std::cerr << "auvplan plot: need " << (file.empty() ? "SCENARIO" : "")
               << (file.empty() && out.empty() ? " and " : "")
               << (out.empty() ? "-o OUT.png or -o OUT.svg" : "") << "\n"
-              << kHelp;
+              << kPlotHelp;
     return kExitUsage;
   }
   // A wrong extension is a command-line error (1), an unwritable place is

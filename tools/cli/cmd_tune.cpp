@@ -30,7 +30,7 @@ namespace {
 
 using json = nlohmann::ordered_json;
 
-const char* const kHelp =
+const char* const kTuneHelp =
     "usage: auvplan tune SCENARIO... --objective S1|S2|energy|weighted [options]\n"
     "\n"
     "Finds the cost parameters c (obstacle), k (steering) and a (current) that\n"
@@ -230,7 +230,7 @@ int tune_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kTuneHelp;
       return 0;
     }
     if (a == "--json") {
@@ -279,7 +279,7 @@ int tune_command(const std::vector<std::string>& args) {
       continue;
     }
     if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan tune: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan tune: unknown option " << a << "\n" << kTuneHelp;
       return kExitUsage;
     }
     files.push_back(a);
@@ -294,11 +294,11 @@ int tune_command(const std::vector<std::string>& args) {
   } else if (objective == "weighted") {
     obj = Objective::kWeighted;
   } else {
-    std::cerr << "auvplan tune: --objective S1, S2, energy or weighted is required\n" << kHelp;
+    std::cerr << "auvplan tune: --objective S1, S2, energy or weighted is required\n" << kTuneHelp;
     return kExitUsage;
   }
   if (files.empty()) {
-    std::cerr << "auvplan tune: no SCENARIO given\n" << kHelp;
+    std::cerr << "auvplan tune: no SCENARIO given\n" << kTuneHelp;
     return kExitUsage;
   }
   std::vector<Scenario> scenarios;

@@ -26,7 +26,7 @@ const char* const kPlanHelp =
     "errors go to stderr as FILE: FIELD: REASON\n";
 
 int plan_command(const std::vector<std::string>& args) {
-  bool json = false;
+  bool as_json = false;
   std::string file;
   for (const std::string& a : args) {
     if (a == "-h" || a == "--help") {
@@ -34,7 +34,7 @@ int plan_command(const std::vector<std::string>& args) {
       return 0;
     }
     if (a == "--json") {
-      json = true;
+      as_json = true;
     } else if (!a.empty() && a[0] == '-' && a != "-") {
       std::cerr << "auvplan plan: unknown option " << a << "\n" << kPlanHelp;
       return kExitUsage;
@@ -55,7 +55,7 @@ int plan_command(const std::vector<std::string>& args) {
     scenario = load_scenario(file);
   } catch (const ScenarioError& e) {
     std::cerr << e.what() << "\n";
-    if (json) std::cout << json_text(error_json("invalid_input", e.what())) << "\n";
+    if (as_json) std::cout << json_text(error_json("invalid_input", e.what())) << "\n";
     return exit_code(RunStatus::kInvalidInput);
   }
 
@@ -65,11 +65,11 @@ int plan_command(const std::vector<std::string>& args) {
   } catch (const std::bad_alloc&) {
     const std::string msg = file + ": out of memory for the planner";
     std::cerr << msg << "\n";
-    if (json) std::cout << json_text(error_json("capacity_exceeded", msg)) << "\n";
+    if (as_json) std::cout << json_text(error_json("capacity_exceeded", msg)) << "\n";
     return exit_code(RunStatus::kCapacityExceeded);
   }
   if (result.status != RunStatus::kOk) std::cerr << result.error << "\n";
-  if (json) {
+  if (as_json) {
     std::cout << json_text(run_json(result)) << "\n";
   } else {
     std::cout << run_summary(scenario, result);
