@@ -1,5 +1,6 @@
 // IndexedHeap against a std::set twin: random pushes, key increases and
-// decreases, removals, pops (top + remove, and pop_top) and clears, with the
+// decreases, removals, pops (top + remove, pop_top, and pop_back, which
+// drops the last slot and must keep the rest a heap) and clears, with the
 // capacity often full. Keys come from a small range so that ties in k1 and in
 // (k1, k2) are common; among tied entries any may be on top. The planner's
 // access pattern (slot / value_at / update_at, top_below) is run on heaps
@@ -144,6 +145,15 @@ void random_sequence(std::uint64_t seed, std::uint32_t ids, std::uint32_t capaci
     } else if (kind < 75) {  // remove, queued or not
       heap.remove(id);
       twin.erase(id);
+    } else if (kind < 80) {  // pop_back: whichever entry holds the last slot
+      if (twin.items.empty()) continue;
+      std::uint32_t last = ids;
+      for (const auto& item : twin.items) {
+        if (heap.slot(item.first) == heap.size() - 1U) last = item.first;
+      }
+      ASSERT_LT(last, ids) << "op " << op << ": no queued id holds the last slot";
+      heap.pop_back();
+      twin.erase(last);
     } else if (kind < 97 || !rng.chance(clear_odds)) {  // pop
       if (twin.items.empty()) continue;
       const std::uint32_t top = heap.top().id;

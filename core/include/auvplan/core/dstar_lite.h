@@ -98,8 +98,8 @@ class DStarLite {
 
   /// Unit costs, in Work ticks (kTicksPerUnit = one expansion, which
   /// relaxes kDegree predecessors: kMoves in plain mode, kHeadings states of
-  /// one cell in lattice mode). Removing one queue entry during a reset is
-  /// one heap operation, 1/kDegree of an expansion; clearing g is a store
+  /// one cell in lattice mode). Removing one queue entry during a reset
+  /// (two stores, no sift) is charged 1/kDegree of an expansion; clearing g is a store
   /// of one double, 1/(16 kDegree) of an expansion (2D plain: 128 states per
   /// unit, 3D plain: 416, 3D lattice: 432). Re-deriving one state
   /// (state_changed) costs kDegree successor evaluations: one unit.
@@ -220,7 +220,7 @@ class DStarLite {
     while (!heap_.empty()) {
       if (!w.afford(kPopTicks)) return false;
       w.charge(kPopTicks);
-      heap_.pop_top();
+      heap_.pop_back();  // O(1): a pop_top would sift through log(size) levels
     }
     const std::uint64_t quota = w.left * kResetStatesPerUnit / Work::kTicksPerUnit;
     const std::uint64_t left = states_ - reset_next_;

@@ -197,6 +197,16 @@ class IndexedHeap {
     pop();
   }
 
+  /// Removes the entry in the last slot, whichever it is (the others keep
+  /// the heap order): how a reset empties the queue without a sift per
+  /// entry. Precondition: !empty(). O(1).
+  void pop_back() noexcept {
+    AUVPLAN_ASSERT(size_ != 0);
+    const std::uint32_t last = --size_;
+    pos_[cold_[last].id] = kAbsent;
+    key_[last] = sentinel();
+  }
+
   /// Inserts or updates `id`. kCapacityExceeded (and no change) when a new
   /// id does not fit. O(log n).
   [[nodiscard]] Status push_or_update(std::uint32_t id, const Key& key, double value) noexcept {
