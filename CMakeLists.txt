@@ -52,6 +52,7 @@ if(NOT AUVPLAN_BARE_METAL)
     add_subdirectory(tests)
   endif()
 else()
+  enable_testing()  # firmware_m7_matches_host (qemu-system-arm)
   add_subdirectory(tools/firmware)
 endif()
 

@@ -84,6 +84,9 @@ stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarc
 stage "cortex-m7: configure + build" configure_build "$prefix-m7" \
   -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/arm-none-eabi-cortex-m7.cmake
 stage "cortex-m7: size" m7_size
+# The scenario firmware in qemu-system-arm (mps2-an500), its lines compared
+# bit for bit with the host build's twin (firmware_m7_matches_host, ~3 s).
+stage "cortex-m7: run in qemu-system-arm" tools/firmware/run_m7_qemu.sh ctest "$prefix-m7" "$prefix"
 
 # Reliability (docs/reliability.md): sanitizers, fuzzing, static stack bounds.
 # AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 10) per
