@@ -15,8 +15,8 @@ include(AuvplanTestSuites)  # auvplan_gtest_filter, auvplan_gtest_add
 
 add_subdirectory(support)  # test libraries used by the folders below
 
-foreach(sub core node port_linux vcan tools paper install bench fuzz reliability)
-  if(sub STREQUAL "tools" AND NOT AUVPLAN_BUILD_TOOLS)
+foreach(sub core node port_linux vcan tools firmware paper install bench fuzz reliability)
+  if((sub STREQUAL "tools" OR sub STREQUAL "firmware") AND NOT AUVPLAN_BUILD_TOOLS)
     continue()  # tests of host programs need the programs
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

@@ -166,8 +166,10 @@ def main():
     print("  callees outside core/node, counted as 0: %s" %
           ", ".join(sorted({dm.get(c, c).split("(")[0] for c in external})))
     if not comps:
+        # step(std::uint32_t): "j" (unsigned int) on x86-64 and aarch64 Linux,
+        # "m" (unsigned long) on arm-none-eabi
         roots = [n for n in sorted(defined)
-                 if re.search(r"GridPlanner.*4stepEj$|PlannerNode.*4tickEv$", n)]
+                 if re.search(r"GridPlanner.*4stepE[jm]$|PlannerNode.*4tickEv$", n)]
         print("worst-case stack depth (bytes, own frame + deepest chain; + the hal port's):")
         worst = 0
         for r in roots:

@@ -4,6 +4,10 @@
 // byte for byte.
 //   auvplan-firmware-host [SCENARIO]   (one of planner_scenarios.h's names)
 // Exit status: 0 every plan ok, 1 a plan failed, 2 bad command line.
+// Under callgrind (docs/performance.md, Cortex-M7 section) every plan() is a
+// profile part of its own: a dump before it and one named after it, so the
+// x86-64 instructions per plan can be set beside the emulator's count.
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +15,13 @@
 
 #include "auvplan/core/assert.h"
 #include "planner_scenarios.h"
+
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#define AUVPLAN_TWIN_DUMP(label) CALLGRIND_DUMP_STATS_AT(label)
+#else
+#define AUVPLAN_TWIN_DUMP(label) static_cast<void>(label)
+#endif
 
 // A failed core check: say where, then stop (as the firmware does).
 [[noreturn]] void auvplan::panic(const char* file, int line, const char* message) noexcept {
@@ -23,6 +34,15 @@ namespace {
 void print_line(void* /*ctx*/, const char* text) {
   std::fputs(text, stdout);
   std::fputc('\n', stdout);
+}
+
+void dump_before(void* /*ctx*/) { AUVPLAN_TWIN_DUMP("between plans"); }
+
+void dump_after(void* /*ctx*/, const char* scenario, int plan, std::uint64_t expansions) {
+  char label[96];
+  std::snprintf(label, sizeof label, "%s plan %d exp %llu", scenario, plan,
+                static_cast<unsigned long long>(expansions));
+  AUVPLAN_TWIN_DUMP(label);
 }
 
 }  // namespace
@@ -38,6 +58,8 @@ int main(int argc, char** argv) {
   std::vector<unsigned char> memory(auvplan::fw::scenario_arena_bytes());
   auvplan::fw::ScenarioHooks hooks;
   hooks.line = print_line;
+  hooks.plan_begin = dump_before;
+  hooks.plan_end = dump_after;
   const int failures = auvplan::fw::run_scenarios(memory.data(), memory.size(), hooks,
                                                   argc == 2 ? argv[1] : nullptr);
   std::fflush(stdout);

@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 
 #include "auvplan/core/assert.h"
 #include "planner_scenarios.h"
@@ -123,25 +124,60 @@ struct Tally {
   std::uint64_t first_exp = 0, first_insns = 0, replan_exp = 0, replan_insns = 0;
   std::uint64_t fresh_exp = 0, fresh_insns = 0;
   std::uint32_t replans = 0;
+  std::uint32_t plan_stack = 0;  ///< deepest stack below plan()'s caller
 };
 
 struct Measure {
   std::uint64_t t0 = 0;
+  std::uintptr_t sp0 = 0;
+  std::uintptr_t lowest = ~std::uintptr_t{0};  ///< deepest stack word before the last repaint
   Tally tally[auvplan::fw::kScenarioCount];
 };
+
+std::uintptr_t stack_pointer() {
+  std::uintptr_t sp = 0;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+}
+
+/// Paints the free stack below the caller's frame again. O(stack words).
+void repaint_below(std::uintptr_t sp) {
+  for (std::uint32_t* p = __stack_limit; reinterpret_cast<std::uintptr_t>(p) < sp; ++p) {
+    *p = kStackPaint;
+  }
+}
+
+/// The lowest stack address written since the last paint. O(stack words).
+std::uintptr_t lowest_written() {
+  const std::uint32_t* p = __stack_limit;
+  while (p < __stack_top && *p == kStackPaint) ++p;
+  return reinterpret_cast<std::uintptr_t>(p);
+}
 Measure g_measure;
 
 void on_line(void* /*ctx*/, const char* text) { Text().s(text).print(); }
 
-void on_plan_begin(void* ctx) { static_cast<Measure*>(ctx)->t0 = ticks(); }
+// Around each plan(): the stack below this hook's frame is painted afresh
+// (before the counter starts) and scanned (after it stops), so each plan's
+// own stack depth is measured without being counted as its instructions.
+void on_plan_begin(void* ctx) {
+  Measure& m = *static_cast<Measure*>(ctx);
+  m.sp0 = stack_pointer();
+  const std::uintptr_t low = lowest_written();
+  if (low < m.lowest) m.lowest = low;
+  repaint_below(m.sp0 - 16U);  // 16: this frame's spill room below sp
+  m.t0 = ticks();
+}
 
 void on_plan_end(void* ctx, const char* scenario, int plan, std::uint64_t expansions) {
   const std::uint64_t t = ticks();
   Measure& m = *static_cast<Measure*>(ctx);
   const std::uint64_t insns = (t - m.t0) * kInsnsPerTick;
+  const auto depth = static_cast<std::uint32_t>(m.sp0 - lowest_written());
   for (int s = 0; s < auvplan::fw::kScenarioCount; ++s) {
     if (std::strcmp(scenario, auvplan::fw::kScenarioNames[s]) != 0) continue;
     Tally& y = m.tally[s];
+    if (depth > y.plan_stack) y.plan_stack = depth;
     if (plan < 0) {
       y.fresh_exp += expansions;
       y.fresh_insns += insns;
@@ -156,13 +192,12 @@ void on_plan_end(void* ctx, const char* scenario, int plan, std::uint64_t expans
   }
 }
 
-/// Bytes of the stack ever written: from the top down to the lowest word
-/// that no longer holds the paint. O(stack words).
-std::uint32_t stack_high_water() {
-  const std::uint32_t* p = __stack_limit;
-  while (p < __stack_top && *p == kStackPaint) ++p;
-  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
-                                    reinterpret_cast<std::uintptr_t>(p));
+/// Bytes of the stack ever written since reset: the deepest word found
+/// before each repaint and now. O(stack words).
+std::uint32_t stack_high_water(const Measure& m) {
+  const std::uintptr_t now = lowest_written();
+  const std::uintptr_t low = now < m.lowest ? now : m.lowest;
+  return static_cast<std::uint32_t>(reinterpret_cast<std::uintptr_t>(__stack_top) - low);
 }
 
 // The planners' storage, one arena reused by each scenario in turn; a
@@ -248,11 +283,14 @@ int main() {
         .u(y.fresh_exp)
         .s(" exp = ")
         .ratio(y.fresh_insns, y.fresh_exp)
+        .s("; plan() stack ")
+        .u(y.plan_stack)
+        .s(" B")
         .print();
   }
   Text()
       .s("m7 stack high-water ")
-      .u(stack_high_water())
+      .u(stack_high_water(g_measure))
       .s(" of ")
       .u(static_cast<std::uint64_t>(reinterpret_cast<std::uintptr_t>(__stack_top) -
                                     reinterpret_cast<std::uintptr_t>(__stack_limit)))
@@ -261,5 +299,23 @@ int main() {
       .s(" bytes, scenarios need ")
       .u(auvplan::fw::scenario_arena_bytes())
       .print();
+  // the largest square (cube) maps whose planner fits 512 KiB and 2 MiB
+  for (const std::uint32_t kib : {512U, 2048U}) {
+    Text t;
+    t.s("m7 fits ").u(kib).s(" KiB:");
+    for (int dim = 2; dim <= 3; ++dim) {
+      for (const bool lattice : {false, true}) {
+        std::int32_t side = 4;
+        while (side < 4096 &&
+               auvplan::fw::planner_footprint(dim, lattice, side + 1) <= kib * 1024U) {
+          ++side;
+        }
+        t.s(" ").u(static_cast<std::uint64_t>(dim)).s("D-").s(lattice ? "lattice " : "plain ");
+        t.u(static_cast<std::uint64_t>(side)).s(dim == 3 ? "^3 (" : "^2 (");
+        t.u(auvplan::fw::planner_footprint(dim, lattice, side)).s(" B)");
+      }
+    }
+    t.print();
+  }
   return failures == 0 ? 0 : 1;
 }

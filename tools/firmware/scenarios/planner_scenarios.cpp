@@ -1,5 +1,6 @@
 #include "planner_scenarios.h"
 
+#include <cmath>
 #include <cstring>
 
 #include "auvplan/core/arena.h"
@@ -21,8 +22,8 @@ struct Box {
 /// `size` centred on the route cell `ahead` moves ahead of the vehicle
 /// (the scenario files' `on_path` event).
 struct PopUp {
-  std::int32_t after_moves;
-  std::int32_t ahead;
+  std::int32_t after_moves = 0;
+  std::int32_t ahead = 0;
   Cell size;
 };
 
@@ -30,11 +31,11 @@ struct Mission {
   Dims dims;
   Cell start;
   Cell goal;
-  const Box* boxes;
-  std::int32_t box_count;
-  const PopUp* popups;
-  std::int32_t popup_count;
-  double c, r_min, r_max, k;
+  const Box* boxes = nullptr;
+  std::int32_t box_count = 0;
+  const PopUp* popups = nullptr;
+  std::int32_t popup_count = 0;
+  double c = 0.0, r_min = 0.0, r_max = 0.0, k = 0.0;
 };
 
 // ---- the paper's 3D map: tools/scenarios/paper/map3d_dynamic.yaml --------
@@ -172,7 +173,7 @@ class Line {
       s("-");
       v = -v;
     }
-    const auto scaled = static_cast<std::uint64_t>(v * 1e6 + 0.5);
+    const auto scaled = static_cast<std::uint64_t>(std::llround(v * 1e6));
     u(scaled / 1000000U).s(".");
     const std::uint64_t frac = scaled % 1000000U;
     for (std::uint64_t d = 100000U; d > 0U; d /= 10U) {
@@ -477,6 +478,25 @@ std::size_t scenario_arena_bytes() noexcept {
       d::mission_bytes<GridPlanner<2, CostModel<2>, false>>(r, false)};
   for (const std::size_t b : others) need = b > need ? b : need;
   return need;
+}
+
+std::size_t planner_footprint(int dim, bool lattice, std::int32_t side) noexcept {
+  namespace d = planner_scenarios_detail;
+  d::Mission m = d::kPaper3d;
+  m.dims = Dims{side, side, dim == 3 ? side : 1};
+  PlannerConfig cfg;
+  cfg.dims = m.dims;
+  const CostParams p = d::cost_params(m, lattice);
+  if (dim == 2) {
+    return lattice ? GridPlanner<2, CostModel<2>, true>::bytes_required(cfg, p) +
+                         sizeof(GridPlanner<2, CostModel<2>, true>)
+                   : GridPlanner<2, CostModel<2>, false>::bytes_required(cfg, p) +
+                         sizeof(GridPlanner<2, CostModel<2>, false>);
+  }
+  return lattice ? GridPlanner<3, CostModel<3>, true>::bytes_required(cfg, p) +
+                       sizeof(GridPlanner<3, CostModel<3>, true>)
+                 : GridPlanner<3, CostModel<3>, false>::bytes_required(cfg, p) +
+                       sizeof(GridPlanner<3, CostModel<3>, false>);
 }
 
 int run_scenarios(void* memory, std::size_t bytes, const ScenarioHooks& hooks,

@@ -73,6 +73,11 @@ constexpr int kScenarioCount = 4;
 /// buffer). O(1).
 std::size_t scenario_arena_bytes() noexcept;
 
+/// Bytes a CostModel planner (plain or lattice, default capacities, the
+/// scenarios' r_max of 3) takes on a side x side (x side in 3D) map: its
+/// arena plus the planner object, on the target it is compiled for. O(1).
+std::size_t planner_footprint(int dim, bool lattice, std::int32_t side) noexcept;
+
 /// Runs the scenario named `only` (nullptr: all, in kScenarioNames order),
 /// each in `memory` (reused from one scenario to the next), printing its
 /// lines through `hooks`. Returns the number of plans that did not end in
