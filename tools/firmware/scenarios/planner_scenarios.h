@@ -83,8 +83,8 @@ std::size_t planner_footprint(int dim, bool lattice, std::int32_t side) noexcept
 /// lines through `hooks`. Returns the number of plans that did not end in
 /// kOk plus the scenarios that could not run (short arena, unknown name);
 /// each failure also prints a line saying why. Bounded: every map is fixed
-/// and every plan() ends (D* Lite on a finite graph); about 10^5 expansions
-/// in all.
+/// and every plan() ends (D* Lite on a finite graph); about 1.9 x 10^5
+/// expansions in all (4.7 x 10^8 M7 instructions).
 int run_scenarios(void* memory, std::size_t bytes, const ScenarioHooks& hooks,
                   const char* only = nullptr) noexcept;
 
