@@ -1,4 +1,4 @@
-// "No allocation after initialisation, ever" (DESIGN section 2), checked:
+// "No allocation after initialisation, ever" (docs/design.md, "Memory"), checked:
 // this executable links the counting allocator (tests/support/
 // counting_alloc.h: every global operator new / delete and, on glibc or
 // under ASan, the malloc family). The planner and its arena are built first

@@ -51,7 +51,7 @@ void expect_free_space(const Dims& dims, const Cell& start, const Cell& goal, do
   }
 }
 
-// The 15^3 example of DESIGN section 5: 12 diagonal-3 moves and one
+// The 15^3 example of the grid contract: 12 diagonal-3 moves and one
 // diagonal-2 move, 12 sqrt 3 + sqrt 2 = 22.19882...
 TEST(FreeSpace, Cube15DesignExample) {
   const double expected = 12.0 * std::sqrt(3.0) + std::sqrt(2.0);

@@ -1,6 +1,6 @@
 // An independent reference for the planner tests: plain Dijkstra with
 // std::priority_queue over a std::vector occupancy map, doubles throughout.
-// It implements the move rule of DESIGN section 5 from the text, and shares
+// It implements the move rule of docs/design.md ("Grid") from the text, and shares
 // nothing with core (no Grid, no Moves, no constants):
 //   - moves go to the 8 (2D) or 26 (3D) neighbours, lengths 1, sqrt 2, sqrt 3;
 //   - the destination must be inside the grid and free;

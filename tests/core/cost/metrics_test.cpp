@@ -1,5 +1,5 @@
 // path_metrics on hand-made paths, every figure computed by hand from
-// DESIGN section 4 (closed forms below, nothing taken from core).
+// docs/metrics.md (closed forms below, nothing taken from core).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,8 @@
-// An independent reference for the cost-model tests, written from DESIGN.md
-// sections 3 and 5 and sharing nothing with core (no Grid, no Moves, no
-// DistanceField, no constants): Dijkstra with std::priority_queue over
-// (cell, incoming heading or "none") states, doubles throughout.
+// An independent reference for the cost-model tests, written from the
+// formulas of docs/design.md ("Grid", "Cost model") and sharing nothing
+// with core (no Grid, no Moves, no DistanceField, no constants): Dijkstra
+// with std::priority_queue over (cell, incoming heading or "none") states,
+// doubles throughout.
 //   - moves: the 8 (2D) or 26 (3D) neighbours, length 1, sqrt 2 or sqrt 3;
 //     the destination is inside the grid and free; without corner cutting
 //     every cell of the move's unit box is free as well;
@@ -99,7 +100,7 @@ class LatticeReference {
         }
       }
     }
-    // the 7 angles of DESIGN section 3 (0.9553 = acos(1/sqrt 3), 2.1863 = acos(-1/sqrt 3))
+    // the paper's 7 angle classes (0.9553 = acos(1/sqrt 3), 2.1863 = acos(-1/sqrt 3))
     classes_[0] = 0.0;
     classes_[1] = kRefPi / 4.0;
     classes_[2] = std::acos(1.0 / std::sqrt(3.0));

@@ -1,4 +1,4 @@
-// The paper's edge cost and beyond, in one place (DESIGN section 3):
+// The paper's edge cost and beyond, in one place (docs/design.md, "Cost model"):
 //   cost(s, s') = base(s, s') + J(s') + a * delta(s, s')   (+ T along a path)
 //   J      = c / d for r_min < d <= r_max, 0 beyond, impassable for d <= r_min
 //   delta  = paper model: weight of the angle class between move and current

@@ -1,7 +1,7 @@
 // Occupancy grid stored as bits, with a one-cell border so that neighbour
 // access never needs a bounds check. The border is impassable but is not an
-// obstacle: it never enters the distance field (DESIGN section 5: "the
-// outside of the grid is not an obstacle").
+// obstacle: it never enters the distance field (the scenario contract:
+// the outside of the grid is not an obstacle; docs/scenarios.md).
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The paper's path metrics (DESIGN section 4) for any path, computed with
+// The paper's path metrics (docs/metrics.md) for any path, computed with
 // the same cost model the planner uses.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Flyable waypoints (DESIGN section 9): a cell path reduced to the cells
+// Flyable waypoints (docs/scenarios.md, "Waypoints"): a cell path reduced to the cells
 // where the vehicle must change direction, by line-of-sight pruning. A
 // straight segment between two kept cells is accepted only when every cell
 // it crosses is free and outside r_min, and (unless corner cutting) every
