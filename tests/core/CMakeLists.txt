@@ -86,3 +86,5 @@ auvplan_core_test(core_waypoints_test waypoints_test.cpp)
 # Real-time behaviour: replans that used to overflow recover by themselves,
 # budgets bound the work per step.
 auvplan_core_test(core_replan_recovery_test replan_recovery_test.cpp)
+auvplan_core_test(core_heuristic_weight_test heuristic_weight_test.cpp)
+auvplan_core_test(core_sizing_test sizing_test.cpp)

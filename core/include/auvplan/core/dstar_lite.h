@@ -54,8 +54,11 @@ struct SearchStats {
   std::uint32_t last_step_work = 0;        ///< units of work charged to it (<= its budget)
   std::uint32_t queue_size = 0;
   std::uint32_t queue_capacity = 0;
-  std::uint32_t queue_high_water = 0;  ///< largest queue size since init
-  std::uint32_t overflows = 0;         ///< insertions refused by a full queue
+  /// Largest queue size since the last restart's reset finished (or
+  /// reset_high_water()); GridPlanner::Stats::queue_peak keeps the maximum
+  /// over all restarts.
+  std::uint32_t queue_high_water = 0;
+  std::uint32_t overflows = 0;  ///< insertions refused by a full queue
 };
 
 template <class Graph>
@@ -88,6 +91,8 @@ class DStarLite {
   void restart(std::uint32_t start) noexcept {
     overflow_ = false;
     raising_ = false;
+    weight_ = pending_weight_;
+    over_scale_ = kHeuristicShrink * weight_;
     km_ = 0.0;
     start_ = start;
     last_ = start;
@@ -112,6 +117,22 @@ class DStarLite {
 
   /// The vehicle is now at `start`. O(1); the cost is paid in later steps.
   void set_start(std::uint32_t start) noexcept { start_ = start; }
+
+  /// Inflates the heuristic by `weight` >= 1 in the keys of overconsistent
+  /// states (underconsistent ones keep the plain heuristic, as in Anytime
+  /// D*, so that a raise is never hidden behind an inflated key). 1, the
+  /// default, gives optimal paths; w > 1 paths of cost <= w x optimal,
+  /// usually after fewer expansions. Takes effect at the next restart()
+  /// (stored keys and k_m were computed with the old weight). False, and
+  /// nothing changes, for w < 1 or not finite. O(1).
+  bool set_heuristic_weight(double weight) noexcept {
+    if (!(weight >= 1.0) || !(weight <= kMaxHeuristicWeight)) return false;
+    pending_weight_ = weight;
+    return true;
+  }
+  /// The weight the current search runs with. O(1).
+  [[nodiscard]] double heuristic_weight() const noexcept { return weight_; }
+  static constexpr double kMaxHeuristicWeight = 1e6;
 
   /// The outgoing edges of `s` may have changed: recompute rhs(s). O(degree).
   /// Returns whether the search had to do it (false while a restart is
@@ -275,7 +296,8 @@ class DStarLite {
   // cells; point() costs two divisions, so the loop derives it instead).
   Key key_at(const Cell& pt, double g, double rhs) const noexcept {
     const double m = g < rhs ? g : rhs;
-    return Key{m + graph_->heuristic(start_point_, pt) * kHeuristicShrink + km_, m};
+    const double scale = g > rhs ? over_scale_ : kHeuristicShrink;
+    return Key{m + graph_->heuristic(start_point_, pt) * scale + km_, m};
   }
 
   // The heuristic in the keys, and in k_m, is scaled by 1 - 2^-26. With the
@@ -292,7 +314,9 @@ class DStarLite {
 
   void sync_start() noexcept {
     if (start_ != last_) {
-      km_ += graph_->heuristic(last_, start_) * kHeuristicShrink;
+      // the larger scale: every stored key stays a lower bound of its
+      // key from the new start (triangle inequality), whichever scale it has
+      km_ += graph_->heuristic(last_, start_) * over_scale_;
       last_ = start_;
       start_point_ = graph_->point(start_);
     }
@@ -393,6 +417,9 @@ class DStarLite {
   double* g_ = nullptr;
   IndexedHeap heap_;
   double km_ = 0.0;
+  double weight_ = 1.0;                   ///< heuristic weight of the current search
+  double pending_weight_ = 1.0;           ///< the one the next restart() takes
+  double over_scale_ = kHeuristicShrink;  ///< kHeuristicShrink x weight_
   std::uint32_t start_ = 0;
   std::uint32_t last_ = 0;
   Cell start_point_{};  ///< graph_->point(start_), kept with start_

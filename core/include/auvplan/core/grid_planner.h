@@ -11,6 +11,12 @@
 //   while (planner.step(1000) == Status::kInProgress) { /* other work */ }
 //   planner.set_blocked(c, true);  planner.plan();   // incremental replan
 //
+// Sizing: the queue and path capacities default to measured fractions of
+// the map (default_queue_capacity, default_path_capacity) that a replan on
+// a small 3D map can exceed; sizing(dims, SizingFit::kRecommended) gives a
+// measured margin, kWorstCase capacities that cannot run out, and
+// stats().queue_peak / path_peak the marks to size from on your own maps.
+//
 // Real-time contract: every call after init() is O(1), O(its budget) or
 // O(the size of the change it reports); the bound is in each comment. Work
 // that can outgrow a tick (distance-field repair, re-deriving the vertices
@@ -48,6 +54,34 @@ struct PlannerConfig {
   /// re-derives every vertex in a sliced pass (keeps the search), false
   /// restarts it (docs/design.md compares the two).
   bool rederive_on_current_change = false;
+  /// Weighted search: the heuristic of overconsistent states is multiplied
+  /// by this factor (>= 1; DStarLite::set_heuristic_weight). 1 plans
+  /// optimal paths; w > 1 plans paths whose cost is at most w x the optimal
+  /// one, usually after fewer expansions. init() refuses w < 1, w > 1e6 or
+  /// a non-finite w with kInvalidArgument.
+  double heuristic_weight = 1.0;
+};
+
+/// How GridPlanner::sizing() picks the queue and path capacities.
+enum class SizingFit : std::uint8_t {
+  /// One queue entry and one path entry per search state: the queue can
+  /// never overflow (every state is queued at most once), nor the path
+  /// while g decreases along it (a consistent search, weight 1). The most
+  /// memory.
+  kWorstCase,
+  /// What PlannerConfig's 0 gives (default_queue_capacity,
+  /// default_path_capacity, the lattice rule in queue_capacity_for). Sized
+  /// on large maps: on 50 random 3D 40x40x36 maps with first plans and
+  /// replans the queue peaked at 1.57x it (tests/core/sizing_test.cpp); an
+  /// overflowing replan restarts by itself (Stats::recoveries), a first
+  /// plan that overflows ends in kCapacityExceeded.
+  kDefault,
+  /// Twice the default queue (at most one entry per state) and the default
+  /// path: no plan or replan overflowed it on 50 seeded random maps per
+  /// mode (2D and 3D, plain and lattice; tests/core/sizing_test.cpp prints
+  /// the peaks). A maze path can still exceed the path capacity
+  /// (kWorstCase, or size from Stats::path_peak).
+  kRecommended,
 };
 
 /// Re-derivation queue entries (cells); when more cells than that are
@@ -116,7 +150,48 @@ class GridPlanner {
     std::uint64_t field_units = 0;        ///< distance-field repair units since init
     std::uint64_t rederived = 0;          ///< states re-derived after changes since init
     std::uint64_t field_reports = 0;      ///< cells the field reported changed since init
+    /// Largest queue size since init, over every restart (search.queue_high_water
+    /// starts again at each restart). Reaching queue_capacity means a plan
+    /// overflowed: size the queue above it.
+    std::uint32_t queue_peak = 0;
+    /// Longest path extracted (or attempted) since init, in states; equal
+    /// to path_capacity when a path did not fit.
+    std::uint32_t path_peak = 0;
   };
+
+  /// A configuration and its arena size.
+  struct Sizing {
+    PlannerConfig config;      ///< dims and explicit queue and path capacities
+    std::size_t bytes = 0;     ///< bytes_required(config, params): init() takes at most this
+    std::uint32_t states = 0;  ///< search states (states_for(config))
+  };
+
+  /// The queue and path capacities for `dims` in this planner's mode (2D or
+  /// 3D, plain or lattice) under `fit`, and the arena bytes init() then
+  /// takes with cost parameters `params` (r_max sizes the distance field).
+  /// The other config fields keep their defaults; set them afterwards (they
+  /// do not change the size). states == 0 and bytes == 0 for dims that
+  /// init() would refuse. constexpr, O(1).
+  static constexpr Sizing sizing(const Dims& dims, SizingFit fit,
+                                 const CostParams& params = CostParams{}) noexcept {
+    Sizing out{};
+    out.config.dims = dims;
+    if (!GridType::valid_dims(dims)) return out;
+    out.states = states_for(out.config);
+    if (out.states == 0) return out;
+    if (fit == SizingFit::kWorstCase) {
+      out.config.queue_capacity = out.states;
+      out.config.path_capacity = out.states;
+    } else {
+      const std::uint64_t q = queue_capacity_for(out.config);
+      const std::uint64_t twice = 2U * q < out.states ? 2U * q : out.states;
+      out.config.queue_capacity =
+          static_cast<std::uint32_t>(fit == SizingFit::kRecommended ? twice : q);
+      out.config.path_capacity = path_capacity_for(out.config);
+    }
+    out.bytes = bytes_required(out.config, params);
+    return out;
+  }
 
   static constexpr std::uint32_t path_capacity_for(const PlannerConfig& cfg) noexcept {
     return cfg.path_capacity != 0 ? cfg.path_capacity
@@ -168,6 +243,7 @@ class GridPlanner {
     ready_ = false;
     live_ = false;
     if (!GridType::valid_dims(cfg.dims) || states_for(cfg) == 0) return Status::kInvalidArgument;
+    if (!search_.set_heuristic_weight(cfg.heuristic_weight)) return Status::kInvalidArgument;
     Status st = grid_.init(arena, cfg.dims, cfg.corner_cutting);
     if (st != Status::kOk) return st;
     st = cost_.init(arena, grid_, params);
@@ -349,6 +425,19 @@ class GridPlanner {
     input_changed();
     return Status::kOk;
   }
+
+  /// Changes PlannerConfig::heuristic_weight after init(): the search
+  /// restarts (restart()) with the new weight. kInvalidArgument (nothing
+  /// changes) for w < 1, w > 1e6 or not finite. O(1); the clearing is
+  /// sliced into step().
+  [[nodiscard]] Status set_heuristic_weight(double weight) noexcept {
+    if (!ready_) return Status::kNotInitialised;
+    if (!search_.set_heuristic_weight(weight)) return Status::kInvalidArgument;
+    restart();
+    return Status::kOk;
+  }
+  /// The weight of the current search (1 unless set). O(1).
+  [[nodiscard]] double heuristic_weight() const noexcept { return search_.heuristic_weight(); }
 
   /// Forget the search (not the map) and plan from scratch in the next
   /// steps. O(1); the clearing is sliced into step().
@@ -582,6 +671,9 @@ class GridPlanner {
         expansions += search_.stats().last_step_expansions;
         stats_.search = search_.stats();
         stats_.search.last_step_work = work;
+        if (stats_.search.queue_high_water > stats_.queue_peak) {
+          stats_.queue_peak = stats_.search.queue_high_water;
+        }
         if (st == Status::kCapacityExceeded) {
           if (!fresh_) {
             recover();
@@ -638,6 +730,7 @@ class GridPlanner {
       if (!w.afford(kUnit)) return false;
       w.charge(kUnit);
       back_[ext_n_++] = ext_s_;
+      if (ext_n_ > stats_.path_peak) stats_.path_peak = ext_n_;
       if (graph_.is_goal(ext_s_)) {
         std::uint32_t* t = path_;
         path_ = back_;
