@@ -22,3 +22,11 @@ add_test(NAME install_consumer
     "-DEMULATOR=${CMAKE_CROSSCOMPILING_EMULATOR}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
 set_tests_properties(install_consumer PROPERTIES LABELS "install" TIMEOUT 300)
+
+# docs/library.md shows consumer/main.cpp: the copy must stay identical.
+add_test(NAME docs_library_example_in_sync
+  COMMAND ${CMAKE_COMMAND}
+    -DDOC=${PROJECT_SOURCE_DIR}/docs/library.md
+    -DEXAMPLE=${CMAKE_CURRENT_SOURCE_DIR}/consumer/main.cpp
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_example_in_sync.cmake)
+set_tests_properties(docs_library_example_in_sync PROPERTIES LABELS "install")
