@@ -228,7 +228,15 @@ int run(const cli::Scenario& s, const Options& o) {
 
   // ---- run: no allocation from here on. tick() runs on the timer only
   // (port_linux::run_periodic, docs/node.md "The daemon").
-  const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node] { node->tick(); });
+  // The node logs into the ring of `log`; its lines reach stderr here,
+  // after each tick, without blocking (port_linux/stderr_log.h).
+  log.drain();
+  const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node, &log] {
+    node->tick();
+    log.drain();
+  });
+  while (log.drain() > 0) {
+  }
   const node::NodeStats& ns = node->stats();
   std::fprintf(stderr,
                "auvplan-node: stopped by signal %d: %u ticks (%llu missed), %u frames received, "
