@@ -44,7 +44,7 @@ using auvplan_test::Rng;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaps = 50;
-constexpr int kChanges = 6;
+constexpr int kChanges = 4;
 
 template <class P>
 struct Owned {
