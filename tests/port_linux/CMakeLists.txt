@@ -7,6 +7,7 @@ add_executable(port_linux_test
   panic_test.cpp
   socket_can_bus_test.cpp
   socket_can_pair_test.cpp
+  status_names_test.cpp
   stderr_log_test.cpp)
 target_link_libraries(port_linux_test PRIVATE auvplan_port_linux GTest::gtest_main)
 auvplan_warnings(port_linux_test)

@@ -33,6 +33,20 @@ enum class CanStatus : std::uint8_t {
   kError,       ///< any other driver failure
 };
 
+/// Stable lower-case name ("ok", "would_block", "timeout", "bus_off",
+/// "error") for logs, as auvplan::status_name is for auvplan::Status;
+/// docs/design.md maps the two. O(1).
+constexpr const char* can_status_name(CanStatus status) noexcept {
+  switch (status) {
+    case CanStatus::kOk: return "ok";
+    case CanStatus::kWouldBlock: return "would_block";
+    case CanStatus::kTimeout: return "timeout";
+    case CanStatus::kBusOff: return "bus_off";
+    case CanStatus::kError: return "error";
+  }
+  return "unknown";
+}
+
 /// Controller health. Counters only go up.
 struct CanBusState {
   bool error_passive = false;

@@ -1,5 +1,6 @@
 // Result of a port_linux set-up call: ok, or a human-readable reason that
-// names the resource and the errno text. Fixed size, no heap.
+// names the resource and the errno text. Fixed size, no heap. Why it is not
+// auvplan::Status: docs/design.md, "Status vocabularies".
 #pragma once
 
 #include <cstddef>
@@ -22,6 +23,9 @@ class [[nodiscard]] Status {
   [[nodiscard]] bool ok() const { return ok_; }
   /// "" when ok(); never nullptr.
   [[nodiscard]] const char* message() const { return message_; }
+  /// "ok" or "error", the short name beside auvplan::status_name and
+  /// hal::can_status_name (docs/design.md, "Status vocabularies"). O(1).
+  [[nodiscard]] const char* name() const { return ok_ ? "ok" : "error"; }
 
  private:
   bool ok_ = true;
