@@ -5,7 +5,7 @@
 # qemu-user cross run can leave them out with `ctest -LE heavy`.
 #
 #   auvplan_core_test(NAME FILE... [HEAVY])   adds FILE... to core_test
-#     (NAME is only a label for the reader); HEAVY labels its suites heavy.
+#     (NAME is only a label for the reader); HEAVY labels its suites "core-heavy" (see below).
 
 # Moving AI benchmark data, read at run time. AUVPLAN_MOVINGAI_DIR in the
 # environment overrides this; the tests skip when neither exists.
@@ -43,8 +43,12 @@ function(auvplan_core_discover)
     TEST_FILTER "-MovingAi.*${heavy}" PROPERTIES LABELS "core")
   if(heavy)
     string(SUBSTRING "${heavy}" 1 -1 heavy)
+    # One label: gtest_discover_tests flattens a list value ("core;heavy"
+    # became the label "core" and a stray word). -L and -LE take regular
+    # expressions, so "core-heavy" is selected by -L core and left out by
+    # -LE heavy.
     gtest_discover_tests(core_test TEST_PREFIX "core." DISCOVERY_TIMEOUT 60
-      TEST_FILTER "${heavy}" PROPERTIES LABELS "core;heavy")
+      TEST_FILTER "${heavy}" PROPERTIES LABELS "core-heavy")
   endif()
 endfunction()
 cmake_language(DEFER CALL auvplan_core_discover)
@@ -88,3 +92,7 @@ auvplan_core_test(core_waypoints_test waypoints_test.cpp)
 auvplan_core_test(core_replan_recovery_test replan_recovery_test.cpp)
 auvplan_core_test(core_heuristic_weight_test heuristic_weight_test.cpp)
 auvplan_core_test(core_sizing_test sizing_test.cpp)
+# Random maps against Dijkstra and measured queue peaks: 2.5 s and 6 s on
+# the host, several times that under qemu-user, so heavy.
+auvplan_core_test(core_heuristic_weight_random_test heuristic_weight_random_test.cpp HEAVY)
+auvplan_core_test(core_sizing_random_test sizing_random_test.cpp HEAVY)

@@ -1,10 +1,7 @@
-// GridPlanner::sizing() and the high-water marks Stats::queue_peak and
-// path_peak: the kRecommended capacities are never reached by first plans
-// and replans on seeded random maps in every mode (2D / 3D, plain /
-// lattice), and the default queue is overflowed in one 3D case;
-// the marks match what the search reports step by step; kWorstCase plans a
-// maze whose path does not fit the default; the bytes it names are enough
-// for init() (with at most the alignment slack to spare).
+// GridPlanner::sizing(): kWorstCase plans a maze whose path does not fit
+// the default (and path_peak shows the shortfall); the bytes it names are
+// enough for init() with at most the alignment slack to spare; bad dims
+// give zeros. The random-map measurements: sizing_random_test.cpp.
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -12,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-#include "test_rng.h"
 
 #include <auvplan/core/arena.h>
 #include <auvplan/core/cost_model.h>
@@ -28,165 +24,6 @@ using auvplan::Dims;
 using auvplan::GridPlanner;
 using auvplan::SizingFit;
 using auvplan::Status;
-using auvplan_test::Rng;
-
-constexpr int kMaps = 50;
-constexpr int kReplans = 8;
-
-struct Peaks {
-  std::uint32_t queue = 0;
-  std::uint32_t queue_capacity = 0;
-  std::uint32_t path = 0;
-  std::uint32_t path_capacity = 0;
-  std::uint32_t recoveries = 0;  ///< replans that overflowed and restarted
-  std::uint32_t failures = 0;    ///< plans that ended in kCapacityExceeded
-  int plans = 0;
-};
-
-// One random map in `P`'s mode, sized by `fit`: a first plan, then
-// replans after the vehicle moves and cells near its path toggle; returns
-// the marks (checked against what step() showed) and the overflows.
-template <class P>
-Peaks random_run(const Dims& dims, std::uint64_t seed, SizingFit fit) {
-  Rng rng(seed);
-  CostParams params;
-  params.c = rng.uniform() * 2.0;
-  params.r_min = 0.5;
-  params.r_max = 1.0 + rng.uniform() * 3.0;
-  params.k = P::Graph::kHeadings > 1 ? 1.0 + rng.uniform() * 4.0 : 0.0;
-  params.model = rng.chance(0.5) ? auvplan::CurrentModel::kEnergy : auvplan::CurrentModel::kNone;
-  params.uniform_current = auvplan::Vec3(rng.uniform() * 0.4 - 0.2, rng.uniform() * 0.4 - 0.2, 0.0);
-  const auto sz = P::sizing(dims, fit, params);
-  std::vector<std::uint8_t> memory(sz.bytes);
-  Arena arena(memory.data(), memory.size());
-  auto p = std::make_unique<P>();
-  Peaks out;
-  if (p->init(arena, sz.config, params) != Status::kOk) {
-    ADD_FAILURE() << "init with sizing().bytes = " << sz.bytes << " failed";
-    return out;
-  }
-  EXPECT_LE(arena.used(), sz.bytes);
-  auto random_cell = [&] {
-    return Cell{rng.range(0, dims.width - 1), rng.range(0, dims.height - 1),
-                rng.range(0, dims.depth - 1)};
-  };
-  const double density = 0.05 + rng.uniform() * 0.25;
-  Cell start = random_cell();
-  const Cell goal = random_cell();
-  for (int z = 0; z < dims.depth; ++z) {
-    for (int y = 0; y < dims.height; ++y) {
-      for (int x = 0; x < dims.width; ++x) {
-        const Cell c{x, y, z};
-        if (!(c == start) && !(c == goal) && rng.chance(density)) (void)p->set_blocked(c, true);
-      }
-    }
-  }
-  (void)p->set_goal(goal);
-  int heading = P::kNoHeading;
-  (void)p->set_start(start, heading);
-  std::uint32_t seen_queue = 0;
-  std::uint32_t seen_path = 0;
-  for (int round = 0; round <= kReplans; ++round) {
-    if (round > 0) {
-      if (p->path_size() < 2) break;
-      start = p->path_cell(1);
-      heading = P::Graph::kHeadings > 1 ? p->graph().heading_of(p->path_index(1)) : P::kNoHeading;
-      (void)p->set_start(start, heading);
-      for (int t = 0; t < 4; ++t) {
-        Cell c = random_cell();
-        if (p->path_size() > 2 && rng.chance(0.75)) {
-          c = p->path_cell(
-              static_cast<std::uint32_t>(rng.range(1, static_cast<int>(p->path_size()) - 1)));
-        }
-        if (c == start || c == goal) continue;
-        (void)p->set_blocked(c, p->grid().at(c) != auvplan::Occupancy::kBlocked);
-      }
-    }
-    // in slices, reading the search's own mark after each one
-    Status st = Status::kInProgress;
-    while (st == Status::kInProgress) {
-      st = p->step(500);
-      if (p->stats().search.queue_high_water > seen_queue) {
-        seen_queue = p->stats().search.queue_high_water;
-      }
-    }
-    ++out.plans;
-    if (st == Status::kOk && p->path_size() > seen_path) seen_path = p->path_size();
-    if (st != Status::kOk) break;
-  }
-  const auto& s = p->stats();
-  out.recoveries = s.recoveries;
-  out.failures = s.capacity_failures;
-  // a replan that overflows restarts within the same step(), so only
-  // queue_peak keeps its mark
-  EXPECT_GE(s.queue_peak, seen_queue) << "seed " << seed;
-  if (s.recoveries == 0U) {
-    EXPECT_EQ(s.queue_peak, seen_queue) << "seed " << seed;
-  }
-  EXPECT_GE(s.path_peak, seen_path) << "seed " << seed;
-  out.queue = s.queue_peak;
-  out.queue_capacity = s.search.queue_capacity;
-  out.path = s.path_peak;
-  out.path_capacity = s.path_capacity;
-  return out;
-}
-
-template <class P>
-void fits(const Dims& dims, std::uint64_t seed0, const char* mode, SizingFit fit) {
-  Peaks worst;
-  int plans = 0;
-  for (int m = 0; m < kMaps; ++m) {
-    const Peaks k = random_run<P>(dims, seed0 + static_cast<std::uint64_t>(m), fit);
-    if (::testing::Test::HasFailure()) return;
-    plans += k.plans;
-    EXPECT_EQ(k.recoveries, 0U) << "seed " << seed0 + static_cast<std::uint64_t>(m);
-    EXPECT_EQ(k.failures, 0U) << "seed " << seed0 + static_cast<std::uint64_t>(m);
-    EXPECT_LT(k.queue, k.queue_capacity);
-    EXPECT_LT(k.path, k.path_capacity);
-    if (k.queue > worst.queue) worst.queue = k.queue;
-    if (k.path > worst.path) worst.path = k.path;
-    worst.queue_capacity = k.queue_capacity;
-    worst.path_capacity = k.path_capacity;
-  }
-  const std::uint32_t def = P::queue_capacity_for(auvplan::PlannerConfig{dims});
-  std::printf(
-      "%s %dx%dx%d, %d plans: queue peak %u of %u (%.0f %%; default %u), path peak %u of %u\n",
-      mode, dims.width, dims.height, dims.depth, plans, worst.queue, worst.queue_capacity,
-      100.0 * worst.queue / worst.queue_capacity, def, worst.path, worst.path_capacity);
-}
-
-// Maps large enough that the default queue is a fraction of the states
-// (not its 4096-entry floor or the whole state space).
-TEST(Sizing, RecommendedFitsRandomMaps2DPlain) {
-  fits<GridPlanner<2, CostModel<2>, false>>(Dims{240, 240, 1}, 100, "2D plain",
-                                            SizingFit::kRecommended);
-}
-TEST(Sizing, RecommendedFitsRandomMaps3DPlain) {
-  fits<GridPlanner<3, CostModel<3>, false>>(Dims{40, 40, 36}, 200, "3D plain",
-                                            SizingFit::kRecommended);
-}
-TEST(Sizing, RecommendedFitsRandomMaps2DLattice) {
-  fits<GridPlanner<2, CostModel<2>, true>>(Dims{40, 40, 1}, 300, "2D lattice",
-                                           SizingFit::kRecommended);
-}
-TEST(Sizing, RecommendedFitsRandomMaps3DLattice) {
-  fits<GridPlanner<3, CostModel<3>, true>>(Dims{14, 14, 8}, 400, "3D lattice",
-                                           SizingFit::kRecommended);
-}
-
-// The default queue is not enough for one of the maps above: a replan
-// overflows it, restarts by itself and then fits (queue_peak says so).
-TEST(Sizing, DefaultQueueOverflowsAReplanOnA3DMap) {
-  using P = GridPlanner<3, CostModel<3>, false>;
-  const Peaks k = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kDefault);
-  EXPECT_EQ(k.queue, k.queue_capacity);
-  EXPECT_EQ(k.queue_capacity, P::queue_capacity_for(auvplan::PlannerConfig{Dims{40, 40, 36}}));
-  EXPECT_GE(k.recoveries, 1U);
-  EXPECT_EQ(k.failures, 0U);
-  const Peaks r = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kRecommended);
-  EXPECT_LT(r.queue, r.queue_capacity);
-  EXPECT_EQ(r.recoveries, 0U);
-}
 
 // A serpentine maze: the path crosses half the map, more than the default
 // path capacity. The default reports kCapacityExceeded (and path_peak says

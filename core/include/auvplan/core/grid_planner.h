@@ -72,13 +72,13 @@ enum class SizingFit : std::uint8_t {
   /// What PlannerConfig's 0 gives (default_queue_capacity,
   /// default_path_capacity, the lattice rule in queue_capacity_for). Sized
   /// on large maps: on 50 random 3D 40x40x36 maps with first plans and
-  /// replans the queue peaked at 1.57x it (tests/core/sizing_test.cpp); an
+  /// replans the queue peaked at 1.57x it (tests/core/sizing_random_test.cpp); an
   /// overflowing replan restarts by itself (Stats::recoveries), a first
   /// plan that overflows ends in kCapacityExceeded.
   kDefault,
   /// Twice the default queue (at most one entry per state) and the default
   /// path: no plan or replan overflowed it on 50 seeded random maps per
-  /// mode (2D and 3D, plain and lattice; tests/core/sizing_test.cpp prints
+  /// mode (2D and 3D, plain and lattice; tests/core/sizing_random_test.cpp prints
   /// the peaks). A maze path can still exceed the path capacity
   /// (kWorstCase, or size from Stats::path_peak).
   kRecommended,
