@@ -9,13 +9,15 @@
 #include <string>
 
 namespace auvplan::port_linux {
-namespace {
+// Named after the file: event_loop_test.cpp has its own Pipe, and a unity
+// build puts both files in one translation unit.
+namespace stderr_log_test {
 
 // A pipe whose read end never blocks; closes both ends.
-struct Pipe {
+struct LogPipe {
   int r = -1;
   int w = -1;
-  Pipe() {
+  LogPipe() {
     int fds[2] = {-1, -1};
     if (::pipe2(fds, O_CLOEXEC) == 0) {
       r = fds[0];
@@ -23,12 +25,12 @@ struct Pipe {
       (void)::fcntl(r, F_SETFL, O_NONBLOCK);
     }
   }
-  ~Pipe() {
+  ~LogPipe() {
     if (r >= 0) ::close(r);
     if (w >= 0) ::close(w);
   }
-  Pipe(const Pipe&) = delete;
-  Pipe& operator=(const Pipe&) = delete;
+  LogPipe(const LogPipe&) = delete;
+  LogPipe& operator=(const LogPipe&) = delete;
   std::string read_all() const {
     std::string out;
     char buf[4096];
@@ -80,7 +82,7 @@ TEST(StderrLog, TruncatesLongMessagesKeepingTheNewline) {
 
 // write() (the node's tick) never touches the fd; drain() (the port) does.
 TEST(StderrLog, WriteOnlyQueuesAndDrainWritesInOrder) {
-  Pipe p;
+  LogPipe p;
   ASSERT_GE(p.w, 0);
   StderrLog log(hal::LogLevel::kDebug, p.w);
   log.write(hal::LogLevel::kInfo, "one");
@@ -99,7 +101,7 @@ TEST(StderrLog, WriteOnlyQueuesAndDrainWritesInOrder) {
 // A full ring drops new lines, counts them, and reports the gap where it
 // is: after the lines queued before it, before the lines queued after it.
 TEST(StderrLog, OverflowIsCountedAndReportedInPlace) {
-  Pipe p;
+  LogPipe p;
   ASSERT_GE(p.w, 0);
   StderrLog log(hal::LogLevel::kInfo, p.w);  // the pipe holds the whole ring
   std::string expected;
@@ -139,7 +141,7 @@ TEST(StderrLog, OverflowIsCountedAndReportedInPlace) {
 // drain() on a full pipe returns at once and keeps the lines for later
 // (a blocking write end: the old StderrLog would have blocked here).
 TEST(StderrLog, DrainDoesNotBlockOnAFullPipe) {
-  Pipe p;
+  LogPipe p;
   ASSERT_GE(p.w, 0);
   // fill the pipe through a non-blocking phase, then make the end blocking
   ASSERT_EQ(::fcntl(p.w, F_SETFL, O_NONBLOCK), 0);
@@ -177,5 +179,5 @@ TEST(StderrLog, BadFdDiscardsLinesAndCountsThem) {
   EXPECT_EQ(log.write_errors(), 2U);
 }
 
-}  // namespace
+}  // namespace stderr_log_test
 }  // namespace auvplan::port_linux
