@@ -63,6 +63,14 @@ TEST(HeuristicWeight, BadWeightsAreRefusedAndASetterRestarts) {
     Owned<GridPlanner<2>> o;
     EXPECT_EQ(o.init(cfg, {}), Status::kInvalidArgument) << bad;
   }
+  {
+    PlannerConfig weighted;
+    weighted.dims = Dims{8, 8, 1};
+    weighted.heuristic_weight = 2.0;
+    Owned<GridPlanner<2>> w;
+    ASSERT_EQ(w.init(weighted, {}), Status::kOk);
+    EXPECT_EQ(w.p->heuristic_weight(), 2.0);  // before any goal or start
+  }
   PlannerConfig cfg;
   cfg.dims = Dims{40, 40, 1};
   Owned<GridPlanner<2>> o;

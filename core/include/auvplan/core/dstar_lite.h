@@ -124,7 +124,7 @@ class DStarLite {
   /// default, gives optimal paths; w > 1 paths of cost <= w x optimal,
   /// usually after fewer expansions. Takes effect at the next restart()
   /// (stored keys and k_m were computed with the old weight). False, and
-  /// nothing changes, for w < 1 or not finite. O(1).
+  /// nothing changes, for w < 1, w > kMaxHeuristicWeight or NaN. O(1).
   bool set_heuristic_weight(double weight) noexcept {
     if (!(weight >= 1.0) || !(weight <= kMaxHeuristicWeight)) return false;
     pending_weight_ = weight;
@@ -132,6 +132,8 @@ class DStarLite {
   }
   /// The weight the current search runs with. O(1).
   [[nodiscard]] double heuristic_weight() const noexcept { return weight_; }
+  /// The weight the next restart() takes. O(1).
+  [[nodiscard]] double pending_heuristic_weight() const noexcept { return pending_weight_; }
   static constexpr double kMaxHeuristicWeight = 1e6;
 
   /// The outgoing edges of `s` may have changed: recompute rhs(s). O(degree).

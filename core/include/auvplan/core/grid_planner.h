@@ -436,8 +436,12 @@ class GridPlanner {
     restart();
     return Status::kOk;
   }
-  /// The weight of the current search (1 unless set). O(1).
-  [[nodiscard]] double heuristic_weight() const noexcept { return search_.heuristic_weight(); }
+  /// The weight set by the config or set_heuristic_weight (1 unless set);
+  /// the search plans with it from the restart that a goal and a start
+  /// begin (at once if both are set). O(1).
+  [[nodiscard]] double heuristic_weight() const noexcept {
+    return search_.pending_heuristic_weight();
+  }
 
   /// Forget the search (not the map) and plan from scratch in the next
   /// steps. O(1); the clearing is sliced into step().
