@@ -151,11 +151,13 @@ class GridPlanner {
     std::uint64_t rederived = 0;          ///< states re-derived after changes since init
     std::uint64_t field_reports = 0;      ///< cells the field reported changed since init
     /// Largest queue size since init, over every restart (search.queue_high_water
-    /// starts again at each restart). Reaching queue_capacity means a plan
-    /// overflowed: size the queue above it.
+    /// starts again at each restart); <= search.queue_capacity. Equal to it
+    /// means a plan overflowed: size the queue above it. Updated in O(1)
+    /// per step().
     std::uint32_t queue_peak = 0;
-    /// Longest path extracted (or attempted) since init, in states; equal
-    /// to path_capacity when a path did not fit.
+    /// Longest path extracted (or attempted) since init, in states;
+    /// <= path_capacity, and equal to it when a path did not fit. O(1) per
+    /// extracted cell.
     std::uint32_t path_peak = 0;
   };
 
