@@ -53,14 +53,28 @@ marker() { cansend "$ifname" "18DA0F01#$1" || fail "cansend marker $1"; }
 send() { cansend "$ifname" "$1" || fail "cansend $1"; }
 # mem LABEL: VmRSS, VmHWM, RssAnon, RssFile (kB) of the node. Builtins only
 # (no fork), so that it runs on time while cangen floods the one vCPU.
+# The file is read whole (mapfile) and the four keys must all be there: a
+# line-by-line read under the flood once came back without RssAnon (CI,
+# loaded host); a short read is retried, at most 5 times.
 mem() {
-  local key value _
-  [ -r "/proc/$node_pid/status" ] || fail "auvplan-node is gone ($1)"
-  while read -r key value _; do
+  local try line key value rest n lines=()
+  for try in 1 2 3 4 5; do
+    [ -r "/proc/$node_pid/status" ] || fail "auvplan-node is gone ($1)"
+    mapfile -t lines <"/proc/$node_pid/status"
+    n=0
+    for line in "${lines[@]}"; do
+      read -r key value rest <<<"$line"
+      case "$key" in VmRSS: | VmHWM: | RssAnon: | RssFile:) n=$((n + 1)) ;; esac
+    done
+    [ "$n" -eq 4 ] && break
+  done
+  [ "$n" -eq 4 ] || fail "mem $1: /proc/$node_pid/status lacks VmRSS, VmHWM, RssAnon or RssFile after 5 reads"
+  for line in "${lines[@]}"; do
+    read -r key value rest <<<"$line"
     case "$key" in
       VmRSS: | VmHWM: | RssAnon: | RssFile:) fact "mem_${1}_${key%:}" "$value" ;;
     esac
-  done <"/proc/$node_pid/status"
+  done
 }
 # cpu: utime + stime of the node, in clock ticks
 cpu() { sed 's/^.*) //' "/proc/$node_pid/stat" | awk '{print $12 + $13}'; }
