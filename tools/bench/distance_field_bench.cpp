@@ -18,8 +18,10 @@
 // Instruction counts (steady on a shared machine), e.g.:
 //   valgrind --tool=callgrind BUILD/tools/bench/auvplan-distance-field-bench
 //       --only box3 --repeats 10
-// then compare the inclusive counts of DistanceField<3>::repair and of
-// DynamicEDT3D::update (callgrind_annotate --inclusive=yes).
+// then compare the inclusive counts of Bench::ours_add / ours_remove with
+// Bench::theirs_add / theirs_remove (callgrind_annotate --inclusive=yes;
+// each is the grid/field notes plus the whole repair, or the occupy/clear
+// calls plus update(false)).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -107,33 +109,24 @@ class Bench {
           if (grid_.blocked(i) != blocked) cells.push_back(i);
         }
     std::size_t changed = 0;
-    const auto t0 = Clock::now();
-    for (const std::uint32_t i : cells) {
-      (void)grid_.set_blocked(grid_.cell(i), blocked);
-      if (blocked) {
-        field_.note_blocked(i);
-      } else {
-        field_.note_freed(i);
-      }
-    }
     std::uint32_t units = 0;
-    while (field_.repair_pending())
-      units += field_.repair(0xFFFFFFFFU, [&](std::uint32_t) { ++changed; });
+    const auto t0 = Clock::now();
+    if (blocked) {
+      ours_add(cells, changed, units);
+    } else {
+      ours_remove(cells, changed, units);
+    }
     const auto t1 = Clock::now();
     s.ours.push_back(micros(t0, t1));
     s.cells = std::max(s.cells, changed);
     s.units = std::max(s.units, units);
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
     const auto t2 = Clock::now();
-    for (const std::uint32_t i : cells) {
-      const Cell c = grid_.cell(i);
-      if (blocked) {
-        theirs_->occupyCell(c.x, c.y, c.z);
-      } else {
-        theirs_->clearCell(c.x, c.y, c.z);
-      }
+    if (blocked) {
+      theirs_add(cells);
+    } else {
+      theirs_remove(cells);
     }
-    theirs_->update(false);
     const auto t3 = Clock::now();
     s.theirs.push_back(micros(t2, t3));
     s.mismatches += compare(lo, side);
@@ -152,7 +145,49 @@ class Bench {
   }
 
  private:
+  // One function per timed update, so that callgrind's inclusive counts
+  // separate them (ours_add, ours_remove, theirs_add, theirs_remove).
+  template <bool kBlocked>
+  void ours_update(const std::vector<std::uint32_t>& cells, std::size_t& changed,
+                   std::uint32_t& units) {
+    for (const std::uint32_t i : cells) {
+      (void)grid_.set_blocked(grid_.cell(i), kBlocked);
+      if (kBlocked) {
+        field_.note_blocked(i);
+      } else {
+        field_.note_freed(i);
+      }
+    }
+    while (field_.repair_pending())
+      units += field_.repair(0xFFFFFFFFU, [&](std::uint32_t) { ++changed; });
+  }
+  __attribute__((noinline)) void ours_add(const std::vector<std::uint32_t>& cells,
+                                          std::size_t& changed, std::uint32_t& units) {
+    ours_update<true>(cells, changed, units);
+  }
+  __attribute__((noinline)) void ours_remove(const std::vector<std::uint32_t>& cells,
+                                             std::size_t& changed, std::uint32_t& units) {
+    ours_update<false>(cells, changed, units);
+  }
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+  template <bool kBlocked>
+  void theirs_update(const std::vector<std::uint32_t>& cells) {
+    for (const std::uint32_t i : cells) {
+      const Cell c = grid_.cell(i);
+      if (kBlocked) {
+        theirs_->occupyCell(c.x, c.y, c.z);
+      } else {
+        theirs_->clearCell(c.x, c.y, c.z);
+      }
+    }
+    theirs_->update(false);
+  }
+  __attribute__((noinline)) void theirs_add(const std::vector<std::uint32_t>& cells) {
+    theirs_update<true>(cells);
+  }
+  __attribute__((noinline)) void theirs_remove(const std::vector<std::uint32_t>& cells) {
+    theirs_update<false>(cells);
+  }
   int compare(const Cell& lo, int side) const {
     const int r = static_cast<int>(r_max_) + 2;
     const int r2 = auvplan::DistanceField<3>::r2_of(r_max_);

@@ -216,7 +216,8 @@ void run_standalone(const Dims& dims, double r_max, std::uint64_t seed, int chan
     ASSERT_EQ(s.repair(slice, why), 0) << "r_max=" << r_max << " change " << n << ":" << why;
     std::string first;
     ASSERT_EQ(s.mismatches(first), 0)
-        << "r_max=" << r_max << " seed=" << seed << " after change " << n << ": " << first;
+        << "r_max=" << r_max << " seed=" << seed << " after change " << n << ": " << first
+        << " (rebuilds " << s.field().rebuilds() << ")";
   }
 }
 
@@ -337,6 +338,103 @@ TEST(CostDistanceField, LargeBatch3D) {
   }
   ASSERT_EQ(s.repair(64, why), 0) << why;
   ASSERT_EQ(s.mismatches(first), 0) << first;
+}
+
+// 4x4x4 boxes added and removed at random places, with single cells and a
+// sparse background, on a grid large enough for the r_max 7.5 and 15 balls
+// (corrections stamped and read, the obstacle-free region check and its
+// no-pull shortcut, several waves in the bucket queue at once), repaired in
+// slices of 1 and unbounded units. The reference is brute force over the
+// list of obstacles. Slices of 1 caught a pull left half done by the last
+// queue entry: repair_pending() was false and the cell stayed kFar.
+void run_boxes3(double r_max, std::uint64_t seed, double density, std::uint32_t slice) {
+  const Dims dims{26, 24, 22};
+  Standalone<3> s(dims, r_max);
+  ASSERT_TRUE(s.ok());
+  CostRng rng(seed);
+  std::string why;
+  if (density > 0.0) {
+    s.for_each_cell([&](const Cell& c) {
+      if (rng.chance(density)) (void)s.set(c, true);
+    });
+    ASSERT_EQ(s.repair(slice, why), 0) << why;
+  }
+  const double r2 = std::floor(r_max * r_max + 1e-9);
+  for (int n = 0; n < 12; ++n) {
+    const Cell lo{rng.range(0, dims.width - 4), rng.range(0, dims.height - 4),
+                  rng.range(0, dims.depth - 4)};
+    const bool block = n % 2 == 0 || rng.chance(0.3);
+    for (int z = lo.z; z < lo.z + 4; ++z)
+      for (int y = lo.y; y < lo.y + 4; ++y)
+        for (int x = lo.x; x < lo.x + 4; ++x) (void)s.set(Cell{x, y, z}, block);
+    for (int k = rng.range(0, 3); k > 0; --k) {
+      const Cell c{rng.range(0, dims.width - 1), rng.range(0, dims.height - 1),
+                   rng.range(0, dims.depth - 1)};
+      (void)s.set(c, !s.grid().blocked(s.grid().index(c)));
+    }
+    ASSERT_EQ(s.repair(slice, why), 0) << "r_max=" << r_max << " change " << n << ":" << why;
+    std::vector<Cell> obstacles;
+    s.for_each_cell([&](const Cell& c) {
+      if (s.grid().blocked(s.grid().index(c))) obstacles.push_back(c);
+    });
+    int bad = 0;
+    std::string first;
+    s.for_each_cell([&](const Cell& c) {
+      long best = -1;
+      for (const Cell& o : obstacles) {
+        const long dx = c.x - o.x;
+        const long dy = c.y - o.y;
+        const long dz = c.z - o.z;
+        const long d = dx * dx + dy * dy + dz * dz;
+        if (best < 0 || d < best) best = d;
+      }
+      const int want = best < 0 || static_cast<double>(best) > r2 ? auvplan::DistanceField<3>::kFar
+                                                                  : static_cast<int>(best);
+      const int got = s.field().d2(s.grid().index(c));
+      if (got != want && bad++ == 0) {
+        first = "(" + std::to_string(c.x) + "," + std::to_string(c.y) + "," + std::to_string(c.z) +
+                ") got " + std::to_string(got) + " want " + std::to_string(want);
+      }
+    });
+    ASSERT_EQ(bad, 0) << "r_max=" << r_max << " seed=" << seed << " slice=" << slice
+                      << " after change " << n << ": " << first;
+  }
+}
+
+TEST(CostDistanceField, BoxesAddedAndRemoved3D) {
+  std::uint64_t seed = 0xD15D5003ULL;
+  for (const double r : {3.0, 7.5, 15.0}) {
+    for (const std::uint32_t sl : {1U, 0xFFFFFFFFU}) {
+      run_boxes3(r, seed++, 0.0, sl);
+      run_boxes3(r, seed++, 0.01, sl);
+    }
+  }
+}
+
+// Grid::any_blocked (the region check reads rows with it) against one bit
+// at a time, on every run of a few rows of random bits.
+TEST(CostDistanceField, GridAnyBlocked) {
+  const Dims dims{37, 5, 3};
+  std::vector<std::uint8_t> memory(auvplan::Grid<3>::bytes_required(dims));
+  auvplan::Arena arena(memory.data(), memory.size());
+  auvplan::Grid<3> g;
+  ASSERT_EQ(g.init(arena, dims, false), Status::kOk);
+  CostRng rng(0xD15D6003ULL);
+  for (int round = 0; round < 4; ++round) {
+    const double density = round == 0 ? 0.0 : 0.02 * round;
+    for (int z = 0; z < dims.depth; ++z)
+      for (int y = 0; y < dims.height; ++y)
+        for (int x = 0; x < dims.width; ++x)
+          (void)g.set_blocked(Cell{x, y, z}, rng.chance(density));
+    const std::uint32_t first_row = g.index(Cell{0, 1, 1}) - 1U;  // includes a border cell
+    for (std::uint32_t a = first_row; a < first_row + 120U; ++a) {
+      for (std::uint32_t n = 0; n <= 90U; ++n) {
+        bool want = false;
+        for (std::uint32_t i = a; i < a + n; ++i) want |= g.blocked(i);
+        ASSERT_EQ(g.any_blocked(a, n), want) << "first " << a << " count " << n;
+      }
+    }
+  }
 }
 
 // The arena: bytes_required is enough; short by the work queue, init refuses.

@@ -13,7 +13,17 @@
 //     cell that improves (only cells whose distance drops are written);
 //   freed cell o:   a scan of o's r_max ball clears exactly the cells whose
 //     reference is o, and each cleared cell pulls the best valid reference of
-//     its neighbours, then improves onward (a raise, then a lower wave).
+//     its neighbours, then improves onward (a raise, then a lower wave). When
+//     corrections are in use, the freed cell's 2 r_max box is first checked
+//     for obstacles (a row of grid bits at a time); if it holds none, the
+//     cleared cells are beyond r_max of every obstacle and need no pull.
+// The lower waves run from a bucket queue keyed by d2 (pulls first, then the
+// offers in increasing d2, as Dijkstra with integer keys), so a cell
+// offers once per wave, at its final value. A cell offers only along moves
+// leading away from its obstacle on every axis (0 or the opposite sign of
+// the offset's component; any where the component is 0): the chains of the
+// lemma below are monotone, so no other move can carry a reference on. That
+// is 7 of the 26 moves (3 of 8 in 2D) for a general offset.
 // Ties are broken towards the obstacle with the smaller storage index, so
 // every cell converges to one canonical nearest obstacle. Propagating over
 // the 8/26 neighbourhood is not exact for every offset (a cell's nearest
@@ -22,6 +32,13 @@
 // directly (a blocked cell stamps them, a cleared cell reads them). Proof and
 // tests: docs/design.md, tests/core/cost/distance_field_lemma_test.cpp.
 // A full work queue or seed store schedules a rebuild, itself sliced.
+//
+// Memory (fixed at init, from the arena; bytes_required): 2 B per storage
+// cell (the codes), 8 B per ball offset (at most 14 147 in 3D, 709 in 2D, at
+// r_max 15), 2 B per offset of the (2 r + 3)^dim code cube, 6 B per
+// work-queue entry (queue_capacity: 2 balls + 1024, at most 29 318) and
+// 4 KiB of seeds; no heap. 3D, r_max 3: 2 B per cell + 13.8 KiB; r_max 15:
+// 2 B per cell + 356.5 KiB (before: + 203 KiB).
 #pragma once
 
 #include <cstddef>
@@ -45,7 +62,10 @@ class DistanceField {
   /// One repair unit is at most kReadsPerUnit cell reads (a cell's
   /// neighbourhood, or that many entries of a ball scan, correction list or
   /// rebuild sweep), each with an O(1) decode/compare, plus at most
-  /// kReadsPerUnit queue pushes and changed() calls.
+  /// kReadsPerUnit queue pushes and changed() calls; or, in the obstacle
+  /// check of a freed cell's region, at most max(kReadsPerUnit, 2 ((4 r + 1)
+  /// / 8 + 4)) byte reads of grid bits (one region row at least; 22 at
+  /// r_max 15). A queue push or pop is O(1) (a bitmap of 227 buckets).
   static constexpr std::uint32_t kReadsPerUnit = static_cast<std::uint32_t>(kMoves);
   /// Noted changes held until repair() takes them; one more schedules a
   /// rebuild.
@@ -87,12 +107,13 @@ class DistanceField {
 
   static constexpr std::size_t bytes_required(const Dims& dims,
                                               double r_max = kMaxRadius) noexcept {
-    const std::int32_t side = 2 * radius_of(r_max) + 1;
+    const std::int32_t side = 2 * radius_of(r_max) + 3;  // the r-cube and a margin
     const auto cube = static_cast<std::size_t>(kDim == 2 ? side * side : side * side * side);
     return arena_bytes_for<std::uint16_t>(
                static_cast<std::size_t>(Grid<kDim>::storage_cells(dims))) +
-           arena_bytes_for<Offset>(ball_count(r_max)) + arena_bytes_for<std::uint8_t>(cube) +
+           arena_bytes_for<Offset>(ball_count(r_max)) + arena_bytes_for<std::uint16_t>(cube) +
            arena_bytes_for<std::uint32_t>(queue_capacity(r_max)) +
+           arena_bytes_for<std::uint16_t>(queue_capacity(r_max)) +
            arena_bytes_for<std::uint32_t>(kSeedCapacity);
   }
 
@@ -104,23 +125,26 @@ class DistanceField {
     grid_ = &grid;
     radius_ = radius_of(r_max);
     r2_max_ = r2_of(r_max);
-    side_ = 2 * radius_ + 1;
+    side_ = 2 * radius_ + 3;
     pw_ = grid.dims().width + 2;
     plane_ = kDim == 2 ? 0 : pw_ * (grid.dims().height + 2);
     ball_n_ = ball_count(r_max);
     const auto cube = static_cast<std::size_t>(kDim == 2 ? side_ * side_ : side_ * side_ * side_);
     code_ = arena.take<std::uint16_t>(grid.storage_cells());
     ball_ = arena.take<Offset>(ball_n_);
-    rank_ = arena.take<std::uint8_t>(cube);
+    cube_code_ = arena.take<std::uint16_t>(cube);
     queue_cap_ = queue_capacity(r_max);
     queue_ = arena.take<std::uint32_t>(queue_cap_);
+    link_ = arena.take<std::uint16_t>(queue_cap_);
     seeds_ = arena.take<std::uint32_t>(kSeedCapacity);
-    if (code_ == nullptr || ball_ == nullptr || rank_ == nullptr || queue_ == nullptr ||
-        seeds_ == nullptr) {
+    if (code_ == nullptr || ball_ == nullptr || cube_code_ == nullptr || queue_ == nullptr ||
+        link_ == nullptr || seeds_ == nullptr) {
       return Status::kCapacityExceeded;
     }
+    static_assert(queue_capacity(kMaxRadius) < kNil, "queue nodes are 16-bit indices");
     build_tables();
-    small_index_ = grid.storage_cells() < kNoCorrectionTag;
+    // a region row spans at most 4 r + 1 cells, in at most two runs
+    row_reads_ = 2U * (static_cast<std::uint32_t>(4 * radius_ + 1) / 8U + 4U);
     corrections_n_ = 0;
     const auto* const table = corrections();
     const std::uint32_t total = kDim == 2 ? sizeof(distance_field_detail::kCorrections2) /
@@ -145,17 +169,25 @@ class DistanceField {
   void note_freed(std::uint32_t i) noexcept { note(i, true); }
 
   [[nodiscard]] bool repair_pending() const noexcept {
-    return rebuild_phase_ != 0 || seed_count_ != 0 || work_count_ != 0 || job_ != Job::kNone;
+    // pull_active_: a pull whose correction offsets are half read (its
+    // queue entry is gone: it may have been the last one)
+    return rebuild_phase_ != 0 || seed_count_ != 0 || work_count_ != 0 || job_ != Job::kNone ||
+           pull_active_;
   }
 
   /// At most max_units units of repair (see kReadsPerUnit); changed(q) for
-  /// each cell whose d2 changed (repeats allowed). Returns the units used.
-  /// Total work of a repair: a blocked cell costs one unit per cell whose
-  /// distance drops, plus ceil(corrections / kReadsPerUnit) (none in 3D for
-  /// r_max < 7, none in 2D for r_max < 13); a freed cell costs
-  /// ceil(ball / kReadsPerUnit) for the scan plus, per cleared cell, one unit
-  /// and ceil(corrections checked / kReadsPerUnit), plus one unit per cell
-  /// the refill improves. A rebuild costs O(cells + obstacles * ball) reads.
+  /// each cell whose d2 changed (repeats allowed). Returns the units used
+  /// (>= 1 while repair_pending(); never more than max_units).
+  /// Total work of a repair: a blocked cell costs one unit, plus
+  /// ceil(corrections / kReadsPerUnit) (none in 3D for r_max < 7, none in 2D
+  /// for r_max < 13), plus one unit per queue entry, i.e. per time a cell's
+  /// d2 drops (an entry whose cell has improved since is skipped in that
+  /// unit); a freed cell costs one unit, plus (corrections in use) at most
+  /// (4 r + 1)^(dim - 1) rows of region check, plus ceil(ball /
+  /// kReadsPerUnit) for the scan, plus, per cleared cell unless the region
+  /// held no obstacle, one unit and ceil(corrections checked /
+  /// kReadsPerUnit), plus one unit per time the refill lowers a cell. A
+  /// rebuild costs O(cells + obstacles * ball) reads.
   template <class F>
   std::uint32_t repair(std::uint32_t max_units, F&& changed) noexcept {
     std::uint32_t used = 0;
@@ -165,25 +197,25 @@ class DistanceField {
       } else if (pull_active_) {
         pull_corrections(changed);
         ++used;
-      } else if (job_ == Job::kNone && seed_count_ != 0 &&
-                 (work_count_ == 0 ||
-                  ((seeds_[seed_head_] & kFreedTag) == 0U && work_count_ < queue_cap_ / 4U))) {
-        // the next seed; blocked seeds start at once (their waves then run
-        // together), freed ones once the queue is drained
+      } else if (job_ != Job::kNone) {
+        // a seed's stamp or scan first: the waves of all blocked seeds then
+        // run together, and a scan clears all its cells before they pull
+        job_unit(changed);
+        ++used;
+      } else if (seed_count_ != 0 && (work_count_ == 0 || ((seeds_[seed_head_] & kFreedTag) == 0U &&
+                                                           work_count_ < queue_cap_ / 4U))) {
+        // the next seed; blocked seeds start at once, freed ones once the
+        // queue is drained
         next_seed(changed);
         ++used;
       } else if (work_count_ != 0) {
-        const std::uint32_t e = queue_[work_head_];
-        work_head_ = work_head_ + 1U == queue_cap_ ? 0U : work_head_ + 1U;
-        --work_count_;
-        if ((e & kPullTag) != 0U) {
-          pull(e & ~(kPullTag | kNoCorrectionTag), (e & kNoCorrectionTag) == 0U, changed);
-        } else {
-          offer(e, changed);
+        std::uint32_t b = 0;
+        const std::uint32_t e = pop(b);
+        if (b == kPullBucket) {
+          pull(e, changed);
+        } else if (code_[e] != kFarCode && bucket_of(code_[e] >> 8U) == b) {
+          offer(e, changed);  // else stale: a later entry holds its new value
         }
-        ++used;
-      } else if (job_ != Job::kNone) {
-        job_unit(changed);
         ++used;
       } else {
         break;
@@ -215,13 +247,21 @@ class DistanceField {
     std::int8_t dy;
     std::int8_t dz;
     std::uint8_t d2;
+    std::int32_t off;  ///< the same offset in storage indices
   };
   enum class Job : std::uint8_t { kNone, kStampCorrections, kRegion, kScan };
   static constexpr std::uint32_t kFreedTag = 0x80000000U;
-  static constexpr std::uint32_t kPullTag = 0x80000000U;
-  /// On a pull: the region of its freed cell holds no other obstacle (used
-  /// only when every storage index is below 2^30).
-  static constexpr std::uint32_t kNoCorrectionTag = 0x40000000U;
+  /// Work buckets: 0 holds pulls (taken first), 1 + d2 the offers of cells
+  /// whose squared distance is d2 (taken in increasing d2, so that a wave
+  /// settles each cell once, as Dijkstra with integer keys).
+  static constexpr std::uint32_t kPullBucket = 0;
+  static constexpr std::uint32_t kBuckets = 227;  // 1 + (kMaxD2 + 1)
+  static constexpr std::uint16_t kNil = 0xFFFF;
+  /// Index of the sign pattern (-, 0, +) of an offset's three components.
+  static std::uint32_t sign_class(const Offset& o) noexcept {
+    auto s = [](std::int32_t v) { return v > 0 ? 2U : (v < 0 ? 0U : 1U); };
+    return s(o.dx) + 3U * s(o.dy) + 9U * s(o.dz);
+  }
   static std::int32_t max_(std::int32_t a, std::int32_t b) noexcept { return a > b ? a : b; }
   static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
   using MT = MoveTable<kDim>;
@@ -234,6 +274,20 @@ class DistanceField {
   void build_tables() noexcept {
     for (int d = 0; d < kMoves; ++d)
       cube_move_[d] = MT::kTable.dx[d] + side_ * (MT::kTable.dy[d] + side_ * MT::kTable.dz[d]);
+    // move m leads away from an obstacle at offset w when on every axis it
+    // is 0 or has the sign opposite to w's component (any sign where w's is 0)
+    for (std::uint32_t k = 0; k < 27; ++k) {
+      const std::int32_t sx = static_cast<std::int32_t>(k % 3U) - 1;
+      const std::int32_t sy = static_cast<std::int32_t>(k / 3U % 3U) - 1;
+      const std::int32_t sz = static_cast<std::int32_t>(k / 9U) - 1;
+      std::uint32_t mask = 0;
+      for (int d = 0; d < kMoves; ++d) {
+        const bool away =
+            sx * MT::kTable.dx[d] <= 0 && sy * MT::kTable.dy[d] <= 0 && sz * MT::kTable.dz[d] <= 0;
+        if (away) mask |= 1U << static_cast<unsigned>(d);
+      }
+      outward_[k] = mask;
+    }
     // counting sort of the ball by d2, then z, y, x
     for (std::int32_t k = 0; k <= kMaxD2 + 1; ++k) start_[k] = 0;
     const std::int32_t r = radius_;
@@ -247,6 +301,13 @@ class DistanceField {
     for (std::int32_t k = 1; k <= kMaxD2 + 1; ++k) start_[k] += start_[k - 1];
     std::uint16_t fill[kMaxD2 + 1];
     for (std::int32_t k = 0; k <= kMaxD2; ++k) fill[k] = 0;
+    // the cube reaches one cell beyond r (kFarCode there), so that an
+    // offset of the ball plus or minus a move stays inside it
+    const std::int32_t m = r + 1;
+    const std::int32_t mz = kDim == 2 ? 0 : m;
+    for (std::int32_t z = -mz; z <= mz; ++z)
+      for (std::int32_t y = -m; y <= m; ++y)
+        for (std::int32_t x = -m; x <= m; ++x) cube_code_[cube_index(x, y, z)] = kFarCode;
     for (std::int32_t z = -zr; z <= zr; ++z)
       for (std::int32_t y = -r; y <= r; ++y)
         for (std::int32_t x = -r; x <= r; ++x) {
@@ -254,22 +315,24 @@ class DistanceField {
           if (d > r2_max_) continue;
           const std::uint32_t at = start_[d] + fill[d];
           ball_[at] = Offset{static_cast<std::int8_t>(x), static_cast<std::int8_t>(y),
-                             static_cast<std::int8_t>(z), static_cast<std::uint8_t>(d)};
-          rank_[cube_index(x, y, z)] = static_cast<std::uint8_t>(fill[d]);
+                             static_cast<std::int8_t>(z), static_cast<std::uint8_t>(d),
+                             storage_offset(x, y, z)};
+          cube_code_[cube_index(x, y, z)] =
+              static_cast<std::uint16_t>(static_cast<std::uint32_t>(d) << 8U | fill[d]);
           ++fill[d];
         }
   }
 
+  /// Index in the (2 r + 3)^dim cube of an offset with |components| <= r + 1.
   std::uint32_t cube_index(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
-    const std::int32_t r = radius_;
+    const std::int32_t r = radius_ + 1;
     return static_cast<std::uint32_t>((x + r) +
                                       side_ * ((y + r) + (kDim == 2 ? 0 : side_ * (z + r))));
   }
-  /// Code of the offset (x, y, z) from a cell to its obstacle; d <= r2_max_.
-  std::uint16_t encode(std::int32_t x, std::int32_t y, std::int32_t z,
-                       std::int32_t d) const noexcept {
-    return static_cast<std::uint16_t>(static_cast<std::uint32_t>(d) << 8U |
-                                      rank_[cube_index(x, y, z)]);
+  /// Code of the offset (x, y, z) from a cell to its obstacle (in the
+  /// r-cube), kFarCode beyond r_max.
+  std::uint16_t encode(std::int32_t x, std::int32_t y, std::int32_t z) const noexcept {
+    return cube_code_[cube_index(x, y, z)];
   }
   const Offset& decode(std::uint16_t c) const noexcept {
     return ball_[start_[c >> 8U] + (c & 0xFFU)];
@@ -281,15 +344,13 @@ class DistanceField {
     return static_cast<std::uint32_t>(static_cast<std::int64_t>(i) + off);
   }
   std::uint32_t ref_of(std::uint32_t q, std::uint16_t c) const noexcept {
-    const Offset& o = decode(c);
-    return add(q, storage_offset(o.dx, o.dy, o.dz));
+    return add(q, decode(c).off);
   }
-  /// Whether (d, ref) beats cell q's current code (ties: smaller index).
-  bool better(std::uint32_t q, std::uint16_t cur, std::int32_t d,
+  /// Whether code c (not kFarCode) with obstacle ref beats cell q's
+  /// current code cur (ties in d2: the smaller obstacle index).
+  bool better(std::uint32_t q, std::uint16_t cur, std::uint16_t c,
               std::uint32_t ref) const noexcept {
-    if (cur == kFarCode) return true;
-    const auto cd = static_cast<std::int32_t>(cur >> 8U);
-    if (d != cd) return d < cd;
+    if ((c >> 8U) != (cur >> 8U)) return c < cur;  // kFarCode is the largest
     return ref < ref_of(q, cur);
   }
   bool inside(const Cell& c) const noexcept {
@@ -309,7 +370,10 @@ class DistanceField {
   }
 
   void note(std::uint32_t i, bool freed) noexcept {
-    if (!freed) clean_valid_ = false;
+    if (!freed) {
+      clean_valid_ = false;
+      region_spoiled_ = true;  // a region being checked may already be past i
+    }
     if (seed_count_ == kSeedCapacity) {
       start_rebuild();  // the rebuild reads the grid: every noted change is in it
       return;
@@ -320,19 +384,45 @@ class DistanceField {
     ++seed_count_;
   }
 
-  void push(std::uint32_t e) noexcept {
-    if (work_count_ == queue_cap_) {
+  static std::uint32_t bucket_of(std::uint32_t d2) noexcept { return d2 + 1U; }
+
+  /// Queues cell q in bucket b (a pull, or an offer at q's d2). O(1).
+  void push(std::uint32_t q, std::uint32_t b) noexcept {
+    std::uint16_t node = free_head_;
+    if (node != kNil) {
+      free_head_ = link_[node];
+    } else if (fresh_ < queue_cap_) {
+      node = static_cast<std::uint16_t>(fresh_++);
+    } else {
       start_rebuild();
       return;
     }
-    std::uint32_t at = work_head_ + work_count_;
-    if (at >= queue_cap_) at -= queue_cap_;
-    queue_[at] = e;
+    queue_[node] = q;
+    link_[node] = head_[b];
+    head_[b] = node;
+    occupied_[b >> 6U] |= std::uint64_t{1} << (b & 63U);
     ++work_count_;
   }
 
+  /// Takes an entry of the lowest non-empty bucket (work_count_ != 0). O(1).
+  std::uint32_t pop(std::uint32_t& b) noexcept {
+    std::uint32_t w = 0;
+    while (occupied_[w] == 0U) ++w;
+    b = w * 64U + static_cast<std::uint32_t>(__builtin_ctzll(occupied_[w]));
+    const std::uint16_t node = head_[b];
+    head_[b] = link_[node];
+    if (head_[b] == kNil) occupied_[w] &= ~(std::uint64_t{1} << (b & 63U));
+    link_[node] = free_head_;
+    free_head_ = node;
+    --work_count_;
+    return queue_[node];
+  }
+
   void clear_work() noexcept {
-    work_head_ = 0;
+    for (std::uint32_t b = 0; b < kBuckets; ++b) head_[b] = kNil;
+    for (std::uint64_t& w : occupied_) w = 0;
+    free_head_ = kNil;
+    fresh_ = 0;
     work_count_ = 0;
     job_ = Job::kNone;
     pull_active_ = false;
@@ -344,21 +434,20 @@ class DistanceField {
     const std::uint16_t c = code_[s];
     if (c == kFarCode) return;
     const Offset& o = decode(c);
-    const std::uint32_t ref = add(s, storage_offset(o.dx, o.dy, o.dz));
+    const std::uint32_t ref = add(s, o.off);
     if (!grid_->blocked(ref)) return;  // stale: the freed cell's scan clears s
     const auto base = static_cast<std::int32_t>(cube_index(o.dx, o.dy, o.dz));
-    for (int d = 0; d < kMoves; ++d) {
-      const std::int32_t x = o.dx - MT::kTable.dx[d];
-      const std::int32_t y = o.dy - MT::kTable.dy[d];
-      const std::int32_t z = o.dz - MT::kTable.dz[d];
-      const std::int32_t dd = x * x + y * y + z * z;
-      if (dd > r2_max_) continue;
+    // only the moves away from the obstacle on every axis (the lemma's
+    // chains are monotone, so no other move can carry the reference on)
+    for (std::uint32_t bits = outward_[sign_class(o)]; bits != 0U; bits &= bits - 1U) {
+      const int d = __builtin_ctz(bits);
+      const std::uint16_t nc = cube_code_[base - cube_move_[d]];  // offset o - move
+      if (nc == kFarCode) continue;                               // beyond r_max
       const std::uint32_t n = grid_->neighbour(s, d);
       if (grid_->blocked(n)) continue;  // an obstacle (0 already) or the border
-      if (!better(n, code_[n], dd, ref)) continue;
-      const std::uint8_t rank = rank_[base - cube_move_[d]];
-      set_code(n, static_cast<std::uint16_t>(static_cast<std::uint32_t>(dd) << 8U | rank), changed);
-      push(n);
+      if (!better(n, code_[n], nc, ref)) continue;
+      set_code(n, nc, changed);
+      push(n, bucket_of(nc >> 8U));
       if (rebuild_phase_ != 0) return;
     }
   }
@@ -366,7 +455,7 @@ class DistanceField {
   // ---- raise: a cleared cell q takes the best valid obstacle of its
   // neighbours, then the correction offsets (pull_corrections) ----------------
   template <class F>
-  void pull(std::uint32_t q, bool with_corrections, F& changed) noexcept {
+  void pull(std::uint32_t q, F& changed) noexcept {
     if (grid_->blocked(q)) return;
     std::uint16_t best = code_[q];
     std::uint32_t best_ref = 0;
@@ -379,15 +468,13 @@ class DistanceField {
       const std::uint16_t c = code_[n];
       if (c == kFarCode) continue;
       const Offset& o = decode(c);
-      const std::uint32_t ref = add(n, storage_offset(o.dx, o.dy, o.dz));
+      const std::uint16_t nc =
+          cube_code_[static_cast<std::int32_t>(cube_index(o.dx, o.dy, o.dz)) + cube_move_[d]];
+      if (nc == kFarCode || (nc >> 8U) > (best >> 8U)) continue;  // beyond r_max, or farther
+      const std::uint32_t ref = add(n, o.off);
       if (!grid_->blocked(ref)) continue;
-      const std::int32_t x = o.dx + MT::kTable.dx[d];
-      const std::int32_t y = o.dy + MT::kTable.dy[d];
-      const std::int32_t z = o.dz + MT::kTable.dz[d];
-      const std::int32_t dd = x * x + y * y + z * z;
-      if (dd > r2_max_) continue;
-      if (!better(q, best, dd, ref)) continue;
-      best = encode(x, y, z, dd);
+      if (!better(q, best, nc, ref)) continue;
+      best = nc;
       best_ref = ref;
     }
     pull_q_ = q;
@@ -395,7 +482,7 @@ class DistanceField {
     pull_ref_ = best_ref;
     pull_k_ = 0;
     pull_cell_ = grid_->cell(q);
-    pull_active_ = with_corrections && corrections_n_ != 0;
+    pull_active_ = corrections_n_ != 0;
     if (!pull_active_) finish_pull(changed);
   }
 
@@ -414,8 +501,9 @@ class DistanceField {
       if (!inside(t)) continue;
       const std::uint32_t ref = add(pull_q_, storage_offset(v.dx, v.dy, v.dz));
       if (!grid_->blocked(ref)) continue;
-      if (!better(pull_q_, pull_best_, dd, ref)) continue;
-      pull_best_ = encode(v.dx, v.dy, v.dz, dd);
+      const std::uint16_t vc = encode(v.dx, v.dy, v.dz);
+      if (!better(pull_q_, pull_best_, vc, ref)) continue;
+      pull_best_ = vc;
       pull_ref_ = ref;
     }
     if (pull_k_ >= corrections_n_) {
@@ -429,12 +517,12 @@ class DistanceField {
     const std::uint32_t q = pull_q_;
     if (grid_->blocked(q)) return;
     if (pull_best_ != kFarCode && !grid_->blocked(pull_ref_)) {
-      push(q | kPullTag);  // its obstacle went away meanwhile: pull again
+      push(q, kPullBucket);  // its obstacle went away meanwhile: pull again
       return;
     }
     if (pull_best_ == code_[q]) return;
     set_code(q, pull_best_, changed);
-    if (pull_best_ != kFarCode) push(q);
+    if (pull_best_ != kFarCode) push(q, bucket_of(pull_best_ >> 8U));
   }
 
   // ---- seeds -----------------------------------------------------------------
@@ -459,10 +547,12 @@ class DistanceField {
                       (kDim == 2 || (job_cell_.z >= r && job_cell_.z < dm.depth - r));
     }
     if (freed) {
-      // first look for obstacles within 2 r (Chebyshev) of o: if none, no
-      // cell this scan clears can need a correction offset
-      job_ = corrections_n_ != 0 && small_index_ ? Job::kRegion : Job::kScan;
-      job_corrections_ = corrections_n_ != 0;
+      // with corrections in use (pulls are then costly), first look for
+      // obstacles within 2 r (Chebyshev) of o: if none, every cell this scan
+      // clears is beyond r_max of every obstacle (kFar) and needs no pull
+      job_ = corrections_n_ != 0 ? Job::kRegion : Job::kScan;
+      job_clean_ = false;
+      region_spoiled_ = false;
       const Dims& dm = grid_->dims();
       const std::int32_t h = 2 * radius_;
       region_lo_ =
@@ -474,60 +564,97 @@ class DistanceField {
     }
     if (!grid_->blocked(o)) return;  // freed again since: its own seed follows
     set_code(o, 0, changed);
-    push(o);
+    push(o, bucket_of(0));
     if (rebuild_phase_ == 0 && corrections_n_ != 0) job_ = Job::kStampCorrections;
+  }
+
+  /// Checks the region row at region_at_ (outside the last clean box) and
+  /// moves on; leaves Job::kRegion on an obstacle or at the region's end.
+  /// Returns the byte reads used (at most row_reads_).
+  std::uint32_t region_row() noexcept {
+    std::int32_t a = region_lo_.x;
+    std::int32_t b = region_hi_.x;
+    std::uint32_t reads = 0;
+    const std::uint32_t row = grid_->index(Cell{0, region_at_.y, region_at_.z});
+    auto any = [&](std::int32_t from, std::int32_t to) {
+      if (from > to) return false;
+      const auto n = static_cast<std::uint32_t>(to - from + 1);
+      reads += n / 8U + 4U;
+      const std::uint32_t first = row + static_cast<std::uint32_t>(from);
+      // o itself is free or re-blocked (its own seed then follows): skip it
+      if (job_o_ >= first && job_o_ < first + n) {
+        const std::uint32_t k = job_o_ - first;
+        return grid_->any_blocked(first, k) || grid_->any_blocked(job_o_ + 1U, n - k - 1U);
+      }
+      return grid_->any_blocked(first, n);
+    };
+    bool hit = false;
+    if (clean_valid_ && region_at_.y >= clean_lo_.y && region_at_.y <= clean_hi_.y &&
+        region_at_.z >= clean_lo_.z && region_at_.z <= clean_hi_.z) {
+      hit = any(a, min_(b, clean_lo_.x - 1)) || any(max_(a, clean_hi_.x + 1), b);
+    } else {
+      hit = any(a, b);
+    }
+    if (hit) {
+      job_ = Job::kScan;  // an obstacle nearby: the cleared cells pull
+      return reads;
+    }
+    if (++region_at_.y > region_hi_.y) {
+      region_at_.y = region_lo_.y;
+      if (++region_at_.z > region_hi_.z) {
+        job_clean_ = true;  // none: the cleared cells stay kFar
+        job_ = Job::kScan;
+        if (!region_spoiled_) {
+          clean_lo_ = region_lo_;  // free of obstacles until a cell is blocked
+          clean_hi_ = region_hi_;
+          clean_valid_ = true;
+        }
+      }
+    }
+    return reads == 0U ? 1U : reads;  // 1: a row inside the clean box
   }
 
   template <class F>
   void job_unit(F& changed) noexcept {
     const std::uint32_t end = job_k_ + kReadsPerUnit;
     if (job_ == Job::kRegion) {
-      // kReadsPerUnit grid bits of the region, row by row
-      for (std::uint32_t k = 0; k < kReadsPerUnit; ++k) {
-        if (clean_valid_ && in_box(region_at_, clean_lo_, clean_hi_)) {
-          region_at_.x = clean_hi_.x;  // checked by an earlier seed: skip the run
-        } else {
-          const std::uint32_t i = grid_->index(region_at_);
-          if (i != job_o_ && grid_->blocked(i)) {
-            job_ = Job::kScan;  // an obstacle nearby: pulls check corrections
-            return;
-          }
-        }
-        if (++region_at_.x > region_hi_.x) {
-          region_at_.x = region_lo_.x;
-          if (++region_at_.y > region_hi_.y) {
-            region_at_.y = region_lo_.y;
-            if (++region_at_.z > region_hi_.z) {
-              job_corrections_ = false;  // none: the cleared cells skip them
-              job_ = Job::kScan;
-              clean_lo_ = region_lo_;  // free of obstacles until a cell is blocked
-              clean_hi_ = region_hi_;
-              clean_valid_ = true;
-              return;
-            }
-          }
-        }
-      }
+      // rows of the region, 8 grid bits per byte read: one row, then more
+      // while they fit in kReadsPerUnit reads (a row costs at most
+      // row_reads_ = 2 ((4 r + 1) / 8 + 4) <= 22)
+      std::uint32_t reads = 0;
+      do {
+        reads += region_row();
+      } while (job_ == Job::kRegion && reads + row_reads_ <= kReadsPerUnit);
       return;
     }
     if (job_ == Job::kScan) {
-      // clear every cell whose reference is job_o_ (the cell at offset -w
-      // from it holds the code of w)
-      const bool reblocked = grid_->blocked(job_o_);
+      // clear every cell whose reference is job_o_: the cell q = o - w
+      // refers to o when it holds the code of w, (d2 << 8) | its rank
       const bool interior = job_interior_;
+      if (job_k_ == 0) {
+        // o itself is always recomputed (unless blocked again): while blocked
+        // it took no offers, and if its blocked seed came too late it never
+        // held 0
+        if (!grid_->blocked(job_o_)) {
+          set_code(job_o_, kFarCode, changed);
+          if (!job_clean_) push(job_o_, kPullBucket);
+          if (rebuild_phase_ != 0) return;
+        }
+        ++job_k_;
+      }
       for (; job_k_ < ball_n_ && job_k_ < end; ++job_k_) {
         const Offset& w = ball_[job_k_];
         if (!interior) {
-          const Cell t{job_cell_.x + w.dx, job_cell_.y + w.dy, job_cell_.z + w.dz};
+          const Cell t{job_cell_.x - w.dx, job_cell_.y - w.dy, job_cell_.z - w.dz};
           if (!inside(t)) continue;
         }
-        if (job_k_ == 0 && reblocked) continue;
-        const std::uint32_t q = add(job_o_, storage_offset(w.dx, w.dy, w.dz));
-        // o itself is always recomputed: while blocked it took no offers, and
-        // if its blocked seed came too late it never held 0
-        if (job_k_ != 0 && code_[q] != encode(-w.dx, -w.dy, -w.dz, w.d2)) continue;
+        const std::uint32_t q = add(job_o_, -w.off);
+        const auto want = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.d2) << 8U |
+                                                     (job_k_ - start_[w.d2]));
+        if (code_[q] != want) continue;
         set_code(q, kFarCode, changed);
-        push(q | kPullTag | (job_corrections_ ? 0U : kNoCorrectionTag));
+        if (job_clean_) continue;  // no obstacle within r_max of q
+        push(q, kPullBucket);
         if (rebuild_phase_ != 0) return;
       }
       if (job_k_ >= ball_n_) job_ = Job::kNone;
@@ -541,9 +668,10 @@ class DistanceField {
       if (!inside(t)) continue;
       const std::uint32_t q = add(job_o_, -storage_offset(v.dx, v.dy, v.dz));
       if (grid_->blocked(q)) continue;
-      if (!better(q, code_[q], v.d2, job_o_)) continue;
-      set_code(q, encode(v.dx, v.dy, v.dz, v.d2), changed);
-      push(q);
+      const std::uint16_t vc = encode(v.dx, v.dy, v.dz);
+      if (!better(q, code_[q], vc, job_o_)) continue;
+      set_code(q, vc, changed);
+      push(q, bucket_of(v.d2));
       if (rebuild_phase_ != 0) return;
     }
     if (job_k_ >= corrections_n_) job_ = Job::kNone;
@@ -592,14 +720,15 @@ class DistanceField {
         const Offset& w = ball_[rebuild_k_];
         const Cell t{c.x + w.dx, c.y + w.dy, c.z + w.dz};
         if (!inside(t)) continue;
-        const std::uint32_t q = add(o, storage_offset(w.dx, w.dy, w.dz));
+        const std::uint32_t q = add(o, w.off);
         if (grid_->blocked(q) && rebuild_k_ != 0) continue;
         if (rebuild_k_ == 0) {
           if (code_[q] != 0) set_code(q, 0, changed);
           continue;
         }
-        if (!better(q, code_[q], w.d2, o)) continue;
-        set_code(q, encode(-w.dx, -w.dy, -w.dz, w.d2), changed);
+        const std::uint16_t wc = encode(-w.dx, -w.dy, -w.dz);
+        if (!better(q, code_[q], wc, o)) continue;
+        set_code(q, wc, changed);
       }
       if (rebuild_k_ >= ball_n_) {
         rebuild_k_ = 0;
@@ -615,7 +744,7 @@ class DistanceField {
   const Grid<kDim>* grid_ = nullptr;
   std::uint16_t* code_ = nullptr;
   Offset* ball_ = nullptr;
-  std::uint8_t* rank_ = nullptr;
+  std::uint16_t* cube_code_ = nullptr;  ///< code of each offset of the r-cube
   std::uint32_t start_[kMaxD2 + 2] = {};
   std::int32_t cube_move_[kMoves] = {};  ///< rank-cube stride of each move
   std::uint32_t ball_n_ = 0;
@@ -625,11 +754,16 @@ class DistanceField {
   std::int32_t side_ = 1;
   std::int32_t pw_ = 0;
   std::int32_t plane_ = 0;
-  // work queue (ring): offers (cell) and pulls (cell | kPullTag)
+  // work queue: queue_cap_ nodes (cell, next) in LIFO lists, one per bucket
   std::uint32_t* queue_ = nullptr;
+  std::uint16_t* link_ = nullptr;
   std::uint32_t queue_cap_ = 0;
-  std::uint32_t work_head_ = 0;
+  std::uint16_t head_[kBuckets] = {};
+  std::uint64_t occupied_[(kBuckets + 63) / 64] = {};  ///< non-empty buckets
+  std::uint16_t free_head_ = kNil;
+  std::uint32_t fresh_ = 0;  ///< nodes [fresh_, queue_cap_) never used since clear_work
   std::uint32_t work_count_ = 0;
+  std::uint32_t outward_[27] = {};  ///< moves away from an offset, by sign_class
   // noted changes (ring): cell | kFreedTag
   std::uint32_t* seeds_ = nullptr;
   std::uint32_t seed_head_ = 0;
@@ -639,9 +773,10 @@ class DistanceField {
   std::uint32_t job_o_ = 0;
   std::uint32_t job_k_ = 0;
   Cell job_cell_{};
-  bool job_corrections_ = true;
-  bool job_interior_ = false;  ///< the seed's r-box lies inside the grid
-  bool small_index_ = false;   ///< storage indices < 2^30 (kNoCorrectionTag usable)
+  bool job_clean_ = false;       ///< no other obstacle within 2 r of the freed seed
+  std::uint32_t row_reads_ = 0;  ///< byte reads of one region row, at most
+  bool job_interior_ = false;    ///< the seed's r-box lies inside the grid
+  bool region_spoiled_ = false;  ///< a cell was blocked while the region was checked
   Cell region_lo_{};
   Cell region_hi_{};
   Cell region_at_{};

@@ -198,6 +198,24 @@ class Grid {
     return ((bits_[i >> 3U] >> (i & 7U)) & 1U) != 0U;
   }
 
+  /// Whether any of the storage cells [first, first + count) is blocked
+  /// (border cells count as blocked); first + count <= storage_cells().
+  /// O(count / 8 + 2) byte reads.
+  [[nodiscard]] bool any_blocked(std::uint32_t first, std::uint32_t count) const noexcept {
+    if (count == 0U) return false;
+    const std::uint32_t last = first + count - 1U;
+    std::uint32_t b = first >> 3U;
+    const std::uint32_t end = last >> 3U;
+    const auto lo_mask = static_cast<std::uint8_t>(0xFFU << (first & 7U));
+    const auto hi_mask = static_cast<std::uint8_t>(0xFFU >> (7U - (last & 7U)));
+    if (b == end) return (bits_[b] & lo_mask & hi_mask) != 0U;
+    if ((bits_[b] & lo_mask) != 0U) return true;
+    for (++b; b < end; ++b) {
+      if (bits_[b] != 0U) return true;
+    }
+    return (bits_[end] & hi_mask) != 0U;
+  }
+
   /// Occupancy of the 3x3 (x3) block around storage cell i as one word: bit
   /// neighbourhood_bit(dx, dy, dz) is the cell at that offset. i must not be
   /// a border cell. Three (2D) or nine (3D) two-byte reads.
