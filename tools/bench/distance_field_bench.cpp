@@ -13,8 +13,9 @@
 // DynamicEDT3D takes its limit as a squared distance in cells
 // (DynamicEDT3D(maxdist_squared)); it is given floor(r_max^2), our limit, and
 // update(false) (no float distances: we keep none either).
-//   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N]
+//   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N] [--cpu-time]
 //       [--only box3|box3-20|box15|cell15]
+// --cpu-time: per update this thread's CPU time instead of wall time.
 // Instruction counts (steady on a shared machine), e.g.:
 //   valgrind --tool=callgrind BUILD/tools/bench/auvplan-distance-field-bench
 //       --only box3 --repeats 10
@@ -28,6 +29,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -44,10 +46,19 @@ namespace {
 using auvplan::Arena;
 using auvplan::Cell;
 using auvplan::Dims;
-using Clock = std::chrono::steady_clock;
+// Wall time (steady_clock), or with --cpu-time this thread's CPU time
+// (CLOCK_THREAD_CPUTIME_ID: preemption on a shared machine is not counted).
+bool g_cpu_time = false;
 
-double micros(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::micro>(b - a).count();
+double now_us() {
+  if (g_cpu_time) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  }
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 struct Stats {
@@ -110,25 +121,25 @@ class Bench {
         }
     std::size_t changed = 0;
     std::uint32_t units = 0;
-    const auto t0 = Clock::now();
+    const double t0 = now_us();
     if (blocked) {
       ours_add(cells, changed, units);
     } else {
       ours_remove(cells, changed, units);
     }
-    const auto t1 = Clock::now();
-    s.ours.push_back(micros(t0, t1));
+    const double t1 = now_us();
+    s.ours.push_back(t1 - t0);
     s.cells = std::max(s.cells, changed);
     s.units = std::max(s.units, units);
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
-    const auto t2 = Clock::now();
+    const double t2 = now_us();
     if (blocked) {
       theirs_add(cells);
     } else {
       theirs_remove(cells);
     }
-    const auto t3 = Clock::now();
-    s.theirs.push_back(micros(t2, t3));
+    const double t3 = now_us();
+    s.theirs.push_back(t3 - t2);
     s.mismatches += compare(lo, side);
 #else
     (void)side;
@@ -266,6 +277,9 @@ int run_cell(int repeats) {
 int main(int argc, char** argv) {
   int repeats = 50;
   const char* only = "";
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
+  }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::max(1, std::atoi(argv[i + 1]));
     if (std::strcmp(argv[i], "--only") == 0) only = argv[i + 1];
@@ -280,6 +294,7 @@ int main(int argc, char** argv) {
       "* Install libdynamicedt3d-dev and re-run cmake.                      *\n"
       "**********************************************************************\n");
 #endif
+  std::printf("times: %s\n", g_cpu_time ? "thread CPU time" : "wall time");
   int bad = 0;
   const Dims cube{128, 128, 128};
   if (want("box3")) bad += run_box(cube, 3.0, 0.0, repeats);
