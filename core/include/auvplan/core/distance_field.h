@@ -172,7 +172,7 @@ class DistanceField {
     // pull_active_: a pull whose correction offsets are half read (its
     // queue entry is gone: it may have been the last one)
     return rebuild_phase_ != 0 || seed_count_ != 0 || work_count_ != 0 || job_ != Job::kNone ||
-           pull_active_;
+           pull_active_ || stamp_count_ != 0;
   }
 
   /// At most max_units units of repair (see kReadsPerUnit); changed(q) for
@@ -198,12 +198,18 @@ class DistanceField {
         pull_corrections(changed);
         ++used;
       } else if (job_ != Job::kNone) {
-        // a seed's stamp or scan first: the waves of all blocked seeds then
-        // run together, and a scan clears all its cells before they pull
+        // a freed seed's region check and scan first: the scan clears all
+        // its cells before they pull
         job_unit(changed);
         ++used;
+      } else if (stamp_count_ != 0 &&
+                 (work_count_ == 0 || corrections()[stamp_k_[stamp_head_]].d2 <= lowest_d2())) {
+        // correction stamps of blocked seeds, each d2 as the waves reach it
+        stamp_unit(changed);
+        ++used;
       } else if (seed_count_ != 0 && (work_count_ == 0 || ((seeds_[seed_head_] & kFreedTag) == 0U &&
-                                                           work_count_ < queue_cap_ / 4U))) {
+                                                           work_count_ < queue_cap_ / 4U &&
+                                                           stamp_count_ < kStampCapacity))) {
         // the next seed; blocked seeds start at once, freed ones once the
         // queue is drained
         next_seed(changed);
@@ -249,7 +255,9 @@ class DistanceField {
     std::uint8_t d2;
     std::int32_t off;  ///< the same offset in storage indices
   };
-  enum class Job : std::uint8_t { kNone, kStampCorrections, kRegion, kScan };
+  enum class Job : std::uint8_t { kNone, kRegion, kScan };
+  /// Blocked seeds whose correction offsets are still to be stamped.
+  static constexpr std::uint32_t kStampCapacity = 256;
   static constexpr std::uint32_t kFreedTag = 0x80000000U;
   /// Work buckets: 0 holds pulls (taken first), 1 + d2 the offers of cells
   /// whose squared distance is d2 (taken in increasing d2, so that a wave
@@ -426,6 +434,8 @@ class DistanceField {
     work_count_ = 0;
     job_ = Job::kNone;
     pull_active_ = false;
+    stamp_head_ = 0;
+    stamp_count_ = 0;
   }
 
   // ---- lower: s offers its (valid) obstacle to its neighbours -------------
@@ -565,7 +575,16 @@ class DistanceField {
     if (!grid_->blocked(o)) return;  // freed again since: its own seed follows
     set_code(o, 0, changed);
     push(o, bucket_of(0));
-    if (rebuild_phase_ == 0 && corrections_n_ != 0) job_ = Job::kStampCorrections;
+    if (rebuild_phase_ != 0 || corrections_n_ == 0) return;
+    if (stamp_count_ == kStampCapacity) {
+      start_rebuild();  // not reached: blocked seeds wait for a free cursor
+      return;
+    }
+    std::uint32_t at = stamp_head_ + stamp_count_;
+    if (at >= kStampCapacity) at -= kStampCapacity;
+    stamp_o_[at] = o;
+    stamp_k_[at] = 0;
+    ++stamp_count_;
   }
 
   /// Checks the region row at region_at_ (outside the last clean box) and
@@ -660,21 +679,60 @@ class DistanceField {
       if (job_k_ >= ball_n_) job_ = Job::kNone;
       return;
     }
-    // stamp the correction offsets: cells q = o - v whose nearest may be o
-    const auto* const table = corrections();
-    for (; job_k_ < corrections_n_ && job_k_ < end; ++job_k_) {
-      const auto& v = table[job_k_];
-      const Cell t{job_cell_.x - v.dx, job_cell_.y - v.dy, job_cell_.z - v.dz};
-      if (!inside(t)) continue;
-      const std::uint32_t q = add(job_o_, -storage_offset(v.dx, v.dy, v.dz));
-      if (grid_->blocked(q)) continue;
-      const std::uint16_t vc = encode(v.dx, v.dy, v.dz);
-      if (!better(q, code_[q], vc, job_o_)) continue;
-      set_code(q, vc, changed);
-      push(q, bucket_of(v.d2));
-      if (rebuild_phase_ != 0) return;
+  }
+
+  /// d2 of the lowest non-empty offer bucket (-1 for pulls); work_count_ != 0.
+  std::int32_t lowest_d2() const noexcept {
+    std::uint32_t w = 0;
+    while (occupied_[w] == 0U) ++w;
+    const auto b = w * 64U + static_cast<std::uint32_t>(__builtin_ctzll(occupied_[w]));
+    return static_cast<std::int32_t>(b) - 1;
+  }
+
+  /// Up to kReadsPerUnit correction offsets of the first stamp cursor, those
+  /// with d2 at most the lowest queued d2 (all once the queue is empty):
+  /// cells q = o - v whose nearest may be o are offered o directly.
+  template <class F>
+  void stamp_unit(F& changed) noexcept {
+    const std::uint32_t o = stamp_o_[stamp_head_];
+    std::uint32_t k = stamp_k_[stamp_head_];
+    bool done = !grid_->blocked(o);  // freed since: its own seed follows
+    bool rotate = false;
+    if (!done) {
+      const std::int32_t limit = work_count_ == 0 ? kMaxD2 : lowest_d2();
+      const Cell c = grid_->cell(o);
+      const auto* const table = corrections();
+      for (std::uint32_t n = 0; n < kReadsPerUnit && k < corrections_n_; ++n, ++k) {
+        const auto& v = table[k];
+        if (static_cast<std::int32_t>(v.d2) > limit) {
+          rotate = true;  // the waves are not there yet: let the next cursor go
+          break;
+        }
+        const Cell t{c.x - v.dx, c.y - v.dy, c.z - v.dz};
+        if (!inside(t)) continue;
+        const std::uint32_t q = add(o, -storage_offset(v.dx, v.dy, v.dz));
+        if (grid_->blocked(q)) continue;
+        const std::uint16_t vc = encode(v.dx, v.dy, v.dz);
+        if (!better(q, code_[q], vc, o)) continue;
+        set_code(q, vc, changed);
+        push(q, bucket_of(v.d2));
+        if (rebuild_phase_ != 0) return;
+      }
+      done = k >= corrections_n_;
     }
-    if (job_k_ >= corrections_n_) job_ = Job::kNone;
+    stamp_head_ = stamp_head_ + 1U == kStampCapacity ? 0U : stamp_head_ + 1U;
+    --stamp_count_;
+    if (done) return;
+    std::uint32_t at = stamp_head_ + stamp_count_;
+    if (at >= kStampCapacity) at -= kStampCapacity;
+    if (!rotate) {
+      // keep it first: step the head back onto it
+      stamp_head_ = stamp_head_ == 0U ? kStampCapacity - 1U : stamp_head_ - 1U;
+      at = stamp_head_;
+    }
+    stamp_o_[at] = o;
+    stamp_k_[at] = static_cast<std::uint16_t>(k);
+    ++stamp_count_;
   }
 
   // ---- rebuild: reset every cell, then stamp every obstacle's ball -----------
@@ -764,6 +822,11 @@ class DistanceField {
   std::uint32_t fresh_ = 0;  ///< nodes [fresh_, queue_cap_) never used since clear_work
   std::uint32_t work_count_ = 0;
   std::uint32_t outward_[27] = {};  ///< moves away from an offset, by sign_class
+  // stamp cursors (ring): blocked seed, next correction offset
+  std::uint32_t stamp_o_[kStampCapacity] = {};
+  std::uint16_t stamp_k_[kStampCapacity] = {};
+  std::uint32_t stamp_head_ = 0;
+  std::uint32_t stamp_count_ = 0;
   // noted changes (ring): cell | kFreedTag
   std::uint32_t* seeds_ = nullptr;
   std::uint32_t seed_head_ = 0;
