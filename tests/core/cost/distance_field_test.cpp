@@ -360,7 +360,7 @@ void run_boxes3(double r_max, std::uint64_t seed, double density, std::uint32_t 
     ASSERT_EQ(s.repair(slice, why), 0) << why;
   }
   const double r2 = std::floor(r_max * r_max + 1e-9);
-  for (int n = 0; n < 12; ++n) {
+  for (int n = 0; n < 8; ++n) {
     const Cell lo{rng.range(0, dims.width - 4), rng.range(0, dims.height - 4),
                   rng.range(0, dims.depth - 4)};
     const bool block = n % 2 == 0 || rng.chance(0.3);

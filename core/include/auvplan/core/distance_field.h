@@ -23,7 +23,9 @@
 // leading away from its obstacle on every axis (0 or the opposite sign of
 // the offset's component; any where the component is 0): the chains of the
 // lemma below are monotone, so no other move can carry a reference on. That
-// is 7 of the 26 moves (3 of 8 in 2D) for a general offset.
+// is 7 of the 26 moves (3 of 8 in 2D) for a general offset. A blocked
+// cell's correction offsets are stamped lazily, those of a d2 once the
+// lowest queued d2 has reached it (a cursor per blocked seed).
 // Ties are broken towards the obstacle with the smaller storage index, so
 // every cell converges to one canonical nearest obstacle. Propagating over
 // the 8/26 neighbourhood is not exact for every offset (a cell's nearest
@@ -37,8 +39,9 @@
 // cell (the codes), 8 B per ball offset (at most 14 147 in 3D, 709 in 2D, at
 // r_max 15), 2 B per offset of the (2 r + 3)^dim code cube, 6 B per
 // work-queue entry (queue_capacity: 2 balls + 1024, at most 29 318) and
-// 4 KiB of seeds; no heap. 3D, r_max 3: 2 B per cell + 13.8 KiB; r_max 15:
-// 2 B per cell + 356.5 KiB (before: + 203 KiB).
+// 4 KiB of seeds, and 1.5 KiB of stamp cursors in the object; no heap.
+// 3D, r_max 3: 2 B per cell + 13.8 KiB; r_max 15: 2 B per cell + 356.5 KiB
+// (before: + 203 KiB).
 #pragma once
 
 #include <cstddef>
