@@ -13,19 +13,23 @@
 // DynamicEDT3D takes its limit as a squared distance in cells
 // (DynamicEDT3D(maxdist_squared)); it is given floor(r_max^2), our limit, and
 // update(false) (no float distances: we keep none either).
-//   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N]
+//   BUILD/tools/bench/auvplan-distance-field-bench [--repeats N] [--cpu-time]
 //       [--only box3|box3-20|box15|cell15]
+// --cpu-time: per update this thread's CPU time instead of wall time.
 // Instruction counts (steady on a shared machine), e.g.:
 //   valgrind --tool=callgrind BUILD/tools/bench/auvplan-distance-field-bench
 //       --only box3 --repeats 10
-// then compare the inclusive counts of DistanceField<3>::repair and of
-// DynamicEDT3D::update (callgrind_annotate --inclusive=yes).
+// then compare the inclusive counts of Bench::ours_add / ours_remove with
+// Bench::theirs_add / theirs_remove (callgrind_annotate --inclusive=yes;
+// each is the grid/field notes plus the whole repair, or the occupy/clear
+// calls plus update(false)).
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <random>
 #include <vector>
@@ -42,10 +46,19 @@ namespace {
 using auvplan::Arena;
 using auvplan::Cell;
 using auvplan::Dims;
-using Clock = std::chrono::steady_clock;
+// Wall time (steady_clock), or with --cpu-time this thread's CPU time
+// (CLOCK_THREAD_CPUTIME_ID: preemption on a shared machine is not counted).
+bool g_cpu_time = false;
 
-double micros(Clock::time_point a, Clock::time_point b) {
-  return std::chrono::duration<double, std::micro>(b - a).count();
+double now_us() {
+  if (g_cpu_time) {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+  }
+  return std::chrono::duration<double, std::micro>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 struct Stats {
@@ -107,35 +120,26 @@ class Bench {
           if (grid_.blocked(i) != blocked) cells.push_back(i);
         }
     std::size_t changed = 0;
-    const auto t0 = Clock::now();
-    for (const std::uint32_t i : cells) {
-      (void)grid_.set_blocked(grid_.cell(i), blocked);
-      if (blocked) {
-        field_.note_blocked(i);
-      } else {
-        field_.note_freed(i);
-      }
-    }
     std::uint32_t units = 0;
-    while (field_.repair_pending())
-      units += field_.repair(0xFFFFFFFFU, [&](std::uint32_t) { ++changed; });
-    const auto t1 = Clock::now();
-    s.ours.push_back(micros(t0, t1));
+    const double t0 = now_us();
+    if (blocked) {
+      ours_add(cells, changed, units);
+    } else {
+      ours_remove(cells, changed, units);
+    }
+    const double t1 = now_us();
+    s.ours.push_back(t1 - t0);
     s.cells = std::max(s.cells, changed);
     s.units = std::max(s.units, units);
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
-    const auto t2 = Clock::now();
-    for (const std::uint32_t i : cells) {
-      const Cell c = grid_.cell(i);
-      if (blocked) {
-        theirs_->occupyCell(c.x, c.y, c.z);
-      } else {
-        theirs_->clearCell(c.x, c.y, c.z);
-      }
+    const double t2 = now_us();
+    if (blocked) {
+      theirs_add(cells);
+    } else {
+      theirs_remove(cells);
     }
-    theirs_->update(false);
-    const auto t3 = Clock::now();
-    s.theirs.push_back(micros(t2, t3));
+    const double t3 = now_us();
+    s.theirs.push_back(t3 - t2);
     s.mismatches += compare(lo, side);
 #else
     (void)side;
@@ -152,7 +156,49 @@ class Bench {
   }
 
  private:
+  // One function per timed update, so that callgrind's inclusive counts
+  // separate them (ours_add, ours_remove, theirs_add, theirs_remove).
+  template <bool kBlocked>
+  void ours_update(const std::vector<std::uint32_t>& cells, std::size_t& changed,
+                   std::uint32_t& units) {
+    for (const std::uint32_t i : cells) {
+      (void)grid_.set_blocked(grid_.cell(i), kBlocked);
+      if (kBlocked) {
+        field_.note_blocked(i);
+      } else {
+        field_.note_freed(i);
+      }
+    }
+    while (field_.repair_pending())
+      units += field_.repair(0xFFFFFFFFU, [&](std::uint32_t) { ++changed; });
+  }
+  __attribute__((noinline)) void ours_add(const std::vector<std::uint32_t>& cells,
+                                          std::size_t& changed, std::uint32_t& units) {
+    ours_update<true>(cells, changed, units);
+  }
+  __attribute__((noinline)) void ours_remove(const std::vector<std::uint32_t>& cells,
+                                             std::size_t& changed, std::uint32_t& units) {
+    ours_update<false>(cells, changed, units);
+  }
 #ifdef AUVPLAN_HAVE_DYNAMICEDT3D
+  template <bool kBlocked>
+  void theirs_update(const std::vector<std::uint32_t>& cells) {
+    for (const std::uint32_t i : cells) {
+      const Cell c = grid_.cell(i);
+      if (kBlocked) {
+        theirs_->occupyCell(c.x, c.y, c.z);
+      } else {
+        theirs_->clearCell(c.x, c.y, c.z);
+      }
+    }
+    theirs_->update(false);
+  }
+  __attribute__((noinline)) void theirs_add(const std::vector<std::uint32_t>& cells) {
+    theirs_update<true>(cells);
+  }
+  __attribute__((noinline)) void theirs_remove(const std::vector<std::uint32_t>& cells) {
+    theirs_update<false>(cells);
+  }
   int compare(const Cell& lo, int side) const {
     const int r = static_cast<int>(r_max_) + 2;
     const int r2 = auvplan::DistanceField<3>::r2_of(r_max_);
@@ -231,6 +277,9 @@ int run_cell(int repeats) {
 int main(int argc, char** argv) {
   int repeats = 50;
   const char* only = "";
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--cpu-time") == 0) g_cpu_time = true;
+  }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::strcmp(argv[i], "--repeats") == 0) repeats = std::max(1, std::atoi(argv[i + 1]));
     if (std::strcmp(argv[i], "--only") == 0) only = argv[i + 1];
@@ -245,6 +294,7 @@ int main(int argc, char** argv) {
       "* Install libdynamicedt3d-dev and re-run cmake.                      *\n"
       "**********************************************************************\n");
 #endif
+  std::printf("times: %s\n", g_cpu_time ? "thread CPU time" : "wall time");
   int bad = 0;
   const Dims cube{128, 128, 128};
   if (want("box3")) bad += run_box(cube, 3.0, 0.0, repeats);
