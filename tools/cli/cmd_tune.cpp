@@ -1,4 +1,4 @@
-// `auvplan tune SCENARIO... --objective S1|S2|energy|weighted`: searches the
+// `auvplan tune SCENARIO... --objective S1|S2|S3|S3_moves|energy|weighted`: searches the
 // cost parameters (c, k, a) that minimise the summed executed-path metric
 // over a set of scenarios. Method: a full grid over the box, then a pattern
 // search (compass moves on each axis, best of the six, halving the step when
@@ -31,7 +31,8 @@ namespace {
 using json = nlohmann::ordered_json;
 
 const char* const kTuneHelp =
-    "usage: auvplan tune SCENARIO... --objective S1|S2|energy|weighted [options]\n"
+    "usage: auvplan tune SCENARIO... --objective S1|S2|S3|S3_moves|energy|weighted\n"
+    "       [options]\n"
     "\n"
     "Finds the cost parameters c (obstacle), k (steering) and a (current) that\n"
     "minimise the sum over the scenarios of the executed path's metric:\n"
@@ -39,7 +40,8 @@ const char* const kTuneHelp =
     "grid point (step = half the grid spacing, halved --rounds times).\n"
     "Each scenario keeps its other settings (r_min, r_max, model, mode, ...).\n"
     "\n"
-    "  --objective O     S1 (num + L), S2 (turn + L), energy, or weighted\n"
+    "  --objective O     S1 (num + L), S2 (turn + L), S3 (num + turn + L),\n"
+    "                    S3_moves (S3 with L in moves), energy, or weighted\n"
     "  --weights A,B,C   weighted = A S1 + B S2 + C energy (default 1,1,1)\n"
     "  --c LO:HI         search range of c (default 0:1)\n"
     "  --k LO:HI         search range of k (default 0:1)\n"
@@ -67,7 +69,7 @@ struct Eval {
   std::vector<bool> ok;
 };
 
-enum class Objective { kS1, kS2, kEnergy, kWeighted };
+enum class Objective { kS1, kS2, kS3, kS3Moves, kEnergy, kWeighted };
 
 class Tuner {
  public:
@@ -141,6 +143,8 @@ class Tuner {
     switch (objective_) {
       case Objective::kS1: return m.S1;
       case Objective::kS2: return m.S2;
+      case Objective::kS3: return m.S3;
+      case Objective::kS3Moves: return m.S3_moves;
       case Objective::kEnergy: return m.energy;
       case Objective::kWeighted:
         return weights_[0] * m.S1 + weights_[1] * m.S2 + weights_[2] * m.energy;
@@ -195,6 +199,9 @@ json eval_json(const Tuner& t, const Point& p, const Eval& e) {
       s["turn"] = m.turn;
       s["S1"] = m.S1;
       s["S2"] = m.S2;
+      s["S3"] = m.S3;
+      s["moves"] = m.moves;
+      s["S3_moves"] = m.S3_moves;
       s["energy"] = std::isfinite(m.energy) ? json(m.energy) : json(nullptr);
     }
     per.push_back(s);
@@ -289,12 +296,16 @@ int tune_command(const std::vector<std::string>& args) {
     obj = Objective::kS1;
   } else if (objective == "S2") {
     obj = Objective::kS2;
+  } else if (objective == "S3") {
+    obj = Objective::kS3;
+  } else if (objective == "S3_moves") {
+    obj = Objective::kS3Moves;
   } else if (objective == "energy") {
     obj = Objective::kEnergy;
   } else if (objective == "weighted") {
     obj = Objective::kWeighted;
   } else {
-    std::cerr << "auvplan tune: --objective S1, S2, energy or weighted is required\n" << kTuneHelp;
+    std::cerr << "auvplan tune: --objective S1, S2, S3, S3_moves, energy or weighted is required\n" << kTuneHelp;
     return kExitUsage;
   }
   if (files.empty()) {

@@ -106,13 +106,14 @@ const char* const kMetricsLegend =
     "counted in moves); energy of the path in the current; delta_sum paper current term; cost as "
     "planned; docs/metrics.md)";
 
-json run_json(const RunResult& r) {
+json run_json(const RunResult& r, bool repair_stats) {
   // failed before the vehicle existed (arena refused, init): no paths at all
   if (r.executed.path.empty()) return error_json(run_status_name(r.status), r.error);
   json o = json::object();
   o["status"] = run_status_name(r.status);
   if (r.status != RunStatus::kOk) o["error"] = r.error;
   o["initial"] = plan_json(r.initial, r.dim);
+  if (repair_stats) o["initial_expansions"] = r.initial_expansions;
   o["executed"] =
       json{{"path", path_json(r.executed.path, r.dim)}, {"metrics", metrics_json(r.executed)}};
   json reps = json::array();
@@ -122,6 +123,10 @@ json run_json(const RunResult& r) {
     e["at"] = path_json({rp.at}, r.dim)[0];
     e["expansions"] = rp.expansions;
     e["micros"] = rp.micros;
+    if (repair_stats) {
+      e["rederived"] = rp.rederived;
+      e["field_changed"] = rp.field_changed;
+    }
     e["path"] = path_json(rp.plan.path, r.dim);
     e["metrics"] = metrics_json(rp.plan);
     waypoints_json(e, rp.plan, r.dim);

@@ -12,8 +12,10 @@
 namespace auvplan::cli {
 
 /// {"status", "initial", "executed", "replans"} (+ "error" unless ok).
-/// Non-finite metrics become null.
-nlohmann::ordered_json run_json(const RunResult& r);
+/// Non-finite metrics become null. repair_stats: also "initial_expansions",
+/// and each replan gives "rederived" and "field_changed" (ReplanRecord).
+/// O(size of the result).
+nlohmann::ordered_json run_json(const RunResult& r, bool repair_stats = false);
 
 /// {"status": "invalid_input", "error": ...} for a scenario that did not load.
 nlohmann::ordered_json error_json(const std::string& status, const std::string& error);

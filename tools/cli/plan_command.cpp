@@ -10,7 +10,7 @@
 namespace auvplan::cli {
 
 const char* const kPlanHelp =
-    "usage: auvplan plan SCENARIO [--json]\n"
+    "usage: auvplan plan SCENARIO [--json [--repair-stats]]\n"
     "\n"
     "Plans the scenario (YAML or JSON; schema in docs/scenarios.md), then\n"
     "executes it: the vehicle follows the path one move at a time, events\n"
@@ -19,6 +19,9 @@ const char* const kPlanHelp =
     "\n"
     "  --json      print one JSON object (status, initial, executed, replans)\n"
     "              instead of the readable summary\n"
+    "  --repair-stats  with --json: also \"initial_expansions\", and per replan\n"
+    "              \"rederived\" (planner states re-derived) and \"field_changed\"\n"
+    "              (cells whose obstacle distance changed)\n"
     "  -h, --help  this text\n"
     "\n"
     "exit status: 0 path found, 2 no path, 3 invalid input,\n"
@@ -27,6 +30,7 @@ const char* const kPlanHelp =
 
 int plan_command(const std::vector<std::string>& args) {
   bool as_json = false;
+  bool repair_stats = false;
   std::string file;
   for (const std::string& a : args) {
     if (a == "-h" || a == "--help") {
@@ -35,6 +39,8 @@ int plan_command(const std::vector<std::string>& args) {
     }
     if (a == "--json") {
       as_json = true;
+    } else if (a == "--repair-stats") {
+      repair_stats = true;
     } else if (!a.empty() && a[0] == '-' && a != "-") {
       std::cerr << "auvplan plan: unknown option " << a << "\n" << kPlanHelp;
       return kExitUsage;
@@ -70,7 +76,7 @@ int plan_command(const std::vector<std::string>& args) {
   }
   if (result.status != RunStatus::kOk) std::cerr << result.error << "\n";
   if (as_json) {
-    std::cout << json_text(run_json(result)) << "\n";
+    std::cout << json_text(run_json(result, repair_stats)) << "\n";
   } else {
     std::cout << run_summary(scenario, result);
   }

@@ -177,6 +177,8 @@ class Runner {
       if (vehicle == s_.goal) break;
 
       ReplanRecord rp;
+      const std::uint64_t rederived0 = planner_->stats().rederived;
+      const std::uint64_t field0 = planner_->stats().field_reports;
       const auto due = pending.find(moves);
       const bool events = due != pending.end();
       if (events) {
@@ -208,6 +210,8 @@ class Runner {
       rp.after_moves = moves;
       rp.at = vehicle;
       const Status rs = timed_plan(*planner_, rp.expansions, rp.micros);
+      rp.rederived = planner_->stats().rederived - rederived0;
+      rp.field_changed = planner_->stats().field_reports - field0;
       account(r, rp.expansions);
       ++r.totals.replans;
       if (rs == Status::kOk) rp.plan = record(route, heading);

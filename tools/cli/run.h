@@ -36,6 +36,11 @@ struct ReplanRecord {
   Cell at{};
   std::uint64_t expansions = 0;
   std::int64_t micros = 0;
+  /// Repair work of this replan, from the planner's stats() across the
+  /// events and plan(): planner states re-derived (stats().rederived) and
+  /// cells whose distance the field reported changed (stats().field_reports).
+  std::uint64_t rederived = 0;
+  std::uint64_t field_changed = 0;
   PlanRecord plan;
   std::int64_t discovered = -1;  ///< sensor missions: cells learned at this move
   std::vector<Box> placed;       ///< on_path boxes placed at this move (after clipping)

@@ -18,7 +18,7 @@ int export_command(const std::vector<std::string>& args);
 int current_command(const std::vector<std::string>& args);
 /// `auvplan movingai MAP SCEN [--json]`.
 int movingai_command(const std::vector<std::string>& args);
-/// `auvplan tune SCENARIO... --objective S1|S2|energy|weighted [--json]`.
+/// `auvplan tune SCENARIO... --objective S1|S2|S3|S3_moves|energy|weighted [--json]`.
 int tune_command(const std::vector<std::string>& args);
 
 }  // namespace auvplan::cli

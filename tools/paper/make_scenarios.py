@@ -59,6 +59,24 @@ MAP2D = {
     ],
 }
 
+# Every setting the paper names for its Tables 1 to 3: Table 1's c (k not
+# stated: 0), Table 2's k from the table and from the figure caption (c not
+# stated: 0), Table 3's pair from the table (0.5, 2) and from the text (0.2, 8).
+PAPER_C = [0.0, 0.3, 0.5, 0.7]
+PAPER_K = [0.0, 0.5, 0.8, 1.0, 3.0, 6.0, 9.0]
+PAPER_CK = [(0.0, 0.0), (0.5, 2.0), (0.2, 8.0)]
+
+# The paper's Fig. 6 replanning situation, in 2D: r_max = 3, a one-cell
+# obstacle that appears on the path (tools/paper/replan_cells.py counts the
+# cells each replanning mode updates).
+FIG6 = {
+    "size": [15, 15],
+    "start": [1, 7],
+    "goal": [13, 7],
+    "obstacles": [],
+}
+FIG6_EVENTS = [{"after_moves": 2, "on_path": [{"ahead": 4, "size": [1, 1]}]}]
+
 R_MIN = 0.5
 R_MAX = 3.0
 C_SWEEP = [0.0, 0.3, 0.5, 0.7]
@@ -93,7 +111,7 @@ def scenario_text(title, m, c, k, mode, model, a, current, events=()):
         "grid: {size: %s, corner_cutting: false}" % fmt(m["size"]),
         "start: %s" % fmt(m["start"]),
         "goal: %s" % fmt(m["goal"]),
-        "obstacles:",
+        "obstacles:" if m["obstacles"] else "obstacles: []",
     ]
     for lo, hi in m["obstacles"]:
         lines.append("  - box: [%s, %s]" % (fmt(lo), fmt(hi)))
@@ -136,6 +154,38 @@ def main(out, check=False):
     tables.append({"id": "dynamic", "title": "3D map with dynamic obstacles (c = 0.5, k = 0.5)",
                    "kind": "dynamic", "rows": [{"label": "map3d_dynamic",
                                                 "file": "map3d_dynamic.yaml"}]})
+
+    # The paper's Tables 1 to 3 side by side: runs with the pop-ups and
+    # replans, every setting the paper names, in lattice mode (our exact
+    # optimum) and, for the k sweep, also in the paper's greedy eq. 6.
+    rows = []
+    for c in PAPER_C:
+        f = add("p1_c%02d" % round(c * 10), scenario_text(
+            "Paper Table 1 (with pop-ups): c = %g, k = 0, no current" % c, MAP3D, c, 0.0,
+            "lattice", "none", 0.0, zero3, MAP3D_EVENTS))
+        rows.append({"label": "c = %g" % c, "file": f, "c": c, "k": 0.0})
+    tables.append({"id": "p1", "title": "Paper Table 1 side by side", "kind": "paper_t1",
+                   "rows": rows})
+    for mode, tid in (("lattice", "p2"), ("greedy", "p2g")):
+        rows = []
+        for k in PAPER_K:
+            f = add("%s_k%03d" % (tid, round(k * 100)), scenario_text(
+                "Paper Table 2 (with pop-ups): k = %g, c = 0, %s, no current" % (k, mode), MAP3D,
+                0.0, k, mode, "none", 0.0, zero3, MAP3D_EVENTS))
+            rows.append({"label": "k = %g" % k, "file": f, "c": 0.0, "k": k})
+        tables.append({"id": tid, "title": "Paper Table 2 side by side (%s)" % mode,
+                       "kind": "paper_t2", "mode": mode, "rows": rows})
+    rows = []
+    for c, k in PAPER_CK:
+        f = add("p3_c%02d_k%03d" % (round(c * 10), round(k * 100)), scenario_text(
+            "Paper Table 3 (with pop-ups): c = %g, k = %g, lattice, no current" % (c, k), MAP3D,
+            c, k, "lattice", "none", 0.0, zero3, MAP3D_EVENTS))
+        rows.append({"label": "c = %g, k = %g" % (c, k), "file": f, "c": c, "k": k})
+    tables.append({"id": "p3", "title": "Paper Table 3 side by side", "kind": "paper_t3",
+                   "rows": rows})
+    add("fig6_2d", scenario_text(
+        "The paper's Fig. 6 situation: 2D, r_max = 3, a one-cell obstacle appears on the path",
+        FIG6, 0.5, 0.0, "lattice", "none", 0.0, [0.0, 0.0], FIG6_EVENTS))
 
     # Table 1: obstacle coefficient c, k = 0, no current.
     rows = []
