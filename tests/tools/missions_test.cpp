@@ -523,6 +523,67 @@ TEST(Missions, WaypointsOnTheMovingAiMaze) {
 
 // The JSON of a sensor mission: waypoints beside every path, discovered
 // per replan, the mission totals last.
+// `plan --json --repair-stats`: per replan, the cells the distance field
+// reported changed equal a brute-force count (cells not blocked before whose
+// squared distance to the nearest obstacle-cell centre, capped at r_max^2,
+// differs before and after a one-cell pop-up), on random 2D maps; the
+// fields are absent without the flag.
+TEST(Missions, RepairStatsFieldCountMatchesBruteForce) {
+  Rng rng(0x5EED14);
+  int checked = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = rng.range(8, 20);
+    const int h = rng.range(8, 20);
+    const int r2 = rng.chance(0.5) ? 9 : 4;  // r_max 3 or 2
+    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w * h), 0U);
+    auto at = [w](int x, int y) { return static_cast<std::size_t>(x + w * y); };
+    std::ostringstream text;
+    text << "grid: {size: [" << w << ", " << h << "]}\nstart: [0, 0]\ngoal: [" << w - 1 << ", "
+         << h - 1 << "]\nobstacles: [";
+    const int n = rng.range(0, 6);
+    for (int i = 0; i < n; ++i) {
+      const int x = rng.range(2, w - 3);
+      const int y = rng.range(2, h - 3);
+      blocked[at(x, y)] = 1U;
+      text << (i != 0 ? ", " : "") << "{cell: [" << x << ", " << y << "]}";
+    }
+    const int px = rng.range(3, w - 2);
+    const int py = rng.range(3, h - 2);
+    if (blocked[at(px, py)] != 0U) continue;
+    text << "]\ncost: {obstacle: {c: 0.5, r_min: 0.5, r_max: " << (r2 == 9 ? 3 : 2)
+         << "}}\nevents:\n  - after_moves: 1\n    add: [{cell: [" << px << ", " << py << "]}]\n";
+    const Scenario sc = load_scenario_text(text.str(), "repair.yaml");
+    const RunResult r = run_scenario(sc);
+    if (r.status != RunStatus::kOk || r.replans.empty()) continue;
+    auto capped = [&](int x, int y, bool with_popup) {
+      int best = r2 + 1;
+      for (int oy = 0; oy < h; ++oy) {
+        for (int ox = 0; ox < w; ++ox) {
+          const bool obstacle = blocked[at(ox, oy)] != 0U || (with_popup && ox == px && oy == py);
+          if (obstacle) best = std::min(best, (ox - x) * (ox - x) + (oy - y) * (oy - y));
+        }
+      }
+      return best;
+    };
+    std::uint64_t want = 0;
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        if (blocked[at(x, y)] == 0U && capped(x, y, false) != capped(x, y, true)) ++want;
+      }
+    }
+    EXPECT_EQ(r.replans[0].field_changed, want) << text.str();
+    EXPECT_GE(r.replans[0].rederived, want - 1U) << "every changed free cell is re-derived";
+    const nlohmann::ordered_json with = run_json(r, true);
+    const nlohmann::ordered_json without = run_json(r);
+    EXPECT_EQ(with.at("replans")[0].at("field_changed").get<std::uint64_t>(), want);
+    EXPECT_EQ(with.at("initial_expansions").get<std::uint64_t>(), r.initial_expansions);
+    EXPECT_FALSE(without.at("replans")[0].contains("rederived"));
+    EXPECT_FALSE(without.contains("initial_expansions"));
+    ++checked;
+  }
+  EXPECT_GE(checked, 20) << "too few random maps planned and replanned";
+}
+
 TEST(Missions, JsonShape) {
   const Scenario s = load_scenario_text(
       "grid: {size: [20, 12]}\nstart: [0, 0]\ngoal: [19, 11]\n"

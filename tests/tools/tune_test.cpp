@@ -92,6 +92,31 @@ TEST(Tune, SmallGridAndRefinement) {
   EXPECT_NE(t.out.find("baseline "), std::string::npos) << t.out;
 }
 
+// S3 and S3_moves (the paper's Table 3 score): the objective at a fixed
+// point is the sum of what `plan` reports for that point.
+TEST(Tune, S3ObjectivesMatchPlan) {
+  const fs::path d = scratch_dir() / "tune_s3";
+  write_text(d / "one.yaml", scenario_text(0.4, 0.6, 1));
+  const Outcome p = run_cli({"plan", (d / "one.yaml").string(), "--json"});
+  ASSERT_EQ(p.code, 0) << p.err;
+  const json m = json::parse(p.out)["executed"]["metrics"];
+  for (const char* objective : {"S3", "S3_moves"}) {
+    const Outcome o =
+        run_cli({"tune", (d / "one.yaml").string(), "--objective", objective, "--c", "0.4:0.4",
+                 "--k", "0.6:0.6", "--a", "1:1", "--points", "1", "--rounds", "0", "--json"});
+    ASSERT_EQ(o.code, 0) << o.err;
+    const json j = json::parse(o.out);
+    const double want = m[objective].get<double>();
+    EXPECT_NEAR(j["best"]["objective"].get<double>(), want, 1e-9 * want) << objective;
+    EXPECT_NEAR(j["best"]["scenarios"][0][objective].get<double>(), want, 1e-9 * want);
+  }
+  // S3 = num + turn + L, S3_moves = num + turn + moves, whatever planned them
+  EXPECT_NEAR(m["S3"].get<double>(),
+              m["num"].get<double>() + m["turn"].get<double>() + m["L"].get<double>(), 1e-9);
+  EXPECT_NEAR(m["S3_moves"].get<double>(),
+              m["num"].get<double>() + m["turn"].get<double>() + m["moves"].get<double>(), 1e-9);
+}
+
 TEST(Tune, Errors) {
   const fs::path d = scratch_dir() / "tune_err";
   write_text(d / "ok.yaml", "grid: {size: [4, 4]}\nstart: [0, 0]\ngoal: [3, 3]\n");

@@ -305,7 +305,8 @@ int tune_command(const std::vector<std::string>& args) {
   } else if (objective == "weighted") {
     obj = Objective::kWeighted;
   } else {
-    std::cerr << "auvplan tune: --objective S1, S2, S3, S3_moves, energy or weighted is required\n" << kTuneHelp;
+    std::cerr << "auvplan tune: --objective S1, S2, S3, S3_moves, energy or weighted is required\n"
+              << kTuneHelp;
     return kExitUsage;
   }
   if (files.empty()) {

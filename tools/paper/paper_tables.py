@@ -27,6 +27,7 @@ import json
 import os
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import redirect_stdout
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -466,11 +467,11 @@ def main():
     auvplan = find_auvplan(args.auvplan)
     with open(os.path.join(args.scenarios, "manifest.json")) as fh:
         manifest = json.load(fh)
-    results = {}
-    for t in manifest["tables"]:
-        for r in t["rows"]:
-            if r["file"] not in results:
-                results[r["file"]] = run(auvplan, os.path.join(args.scenarios, r["file"]))
+    files = sorted({r["file"] for t in manifest["tables"] for r in t["rows"]})
+    # one CLI process per scenario, as many at a time as there are cores
+    with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+        outs = pool.map(lambda f: run(auvplan, os.path.join(args.scenarios, f)), files)
+    results = dict(zip(files, outs))
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(results, fh, indent=1)

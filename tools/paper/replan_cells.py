@@ -21,7 +21,9 @@ and seeded random 2D and 3D maps written to a temporary directory) this runs
   re-derived (`rederived`; one state per cell here: k = 0, the plain
   planner, like the paper's D*) and the states it expanded (`expansions`).
 
-Prints one Markdown table; --doc FILE fails when the page's replan_cells
+Checks the field's count against a brute-force one (the cells whose
+distance to the nearest obstacle-cell centre, capped at r_max, changed) on
+every run and fails on a mismatch. Prints one Markdown table; --doc FILE fails when the page's replan_cells
 block differs from this run, --write-doc FILE rewrites it.
 
 Usage: replan_cells.py [--auvplan PATH] [--maps N] [--doc FILE | --write-doc FILE]
@@ -38,6 +40,7 @@ import random
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import redirect_stdout
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -108,6 +111,29 @@ def counts(res, static_boxes, size):
                 continue
             if math.sqrt(sum(x * x for x in d)) < R_MAX:
                 region.add(q)
+    # Independent reference for the field: the cells whose distance to the
+    # nearest obstacle cell centre, capped at r_max (farther is "far"),
+    # differs before and after the pop-up, by brute force over the grid.
+    before = blocked - new
+
+    def capped(q, obstacles):
+        best = R_MAX + 1.0
+        for o in obstacles:
+            d = math.sqrt(sum((a - b) ** 2 for a, b in zip(q, o)))
+            if d < best:
+                best = d
+        return best if best <= R_MAX else None
+    near = set()
+    for o in new:
+        for d in itertools.product(range(-reach, reach + 1), repeat=len(size)):
+            q = tuple(a + b for a, b in zip(o, d))
+            if all(0 <= v < s for v, s in zip(q, size)):
+                near.add(q)
+    local_before = [o for o in before
+                    if any(all(abs(a - b) <= 2 * reach for a, b in zip(o, n)) for n in new)]
+    field_ref = sum(1 for q in near
+                    if q not in before and capped(q, local_before) != capped(q, new | set(
+                        local_before)))
     old = [tuple(c) for c in res["initial"]["path"]]
     at = tuple(rp["at"])
     ahead = old[old.index(at):] if at in old else old
@@ -123,6 +149,7 @@ def counts(res, static_boxes, size):
             if q in region:
                 mode_two.add(q)
     return {"mode_one": len(region), "mode_two": len(mode_two), "critical": len(critical),
+            "field_ref": field_ref,
             "field": rp["field_changed"], "rederived": rp["rederived"],
             "expansions": rp["expansions"], "changed_path": rp["path"] != old[old.index(at):]
             if at in old else True}
@@ -170,22 +197,33 @@ def main():
     res = run(auvplan, FIG6)
     if res.get("status") != "ok" or not res.get("replans"):
         raise SystemExit("%s: expected a replan, got %s" % (FIG6, res.get("status")))
+    mismatches = []
+
+    def checked(name, row):
+        if row["field"] != row["field_ref"]:
+            mismatches.append("%s: the field reported %d changed cells, brute force %d" % (
+                name, row["field"], row["field_ref"]))
+        return row
     table.append(summary("Fig. 6 situation (2D 15 x 15, one cell on a straight path)",
-                         [counts(res, load_boxes(FIG6), size_of(FIG6))], 0))
+                         [checked(FIG6, counts(res, load_boxes(FIG6), size_of(FIG6)))], 0))
     with tempfile.TemporaryDirectory() as tmp:
         for dim in (2, 3):
-            rows, skipped = [], 0
+            rows, skipped, paths = [], 0, []
             for seed in range(args.maps):
                 rng = random.Random(1000 * dim + seed)
                 text, _ = random_scenario(rng, dim)
                 path = os.path.join(tmp, "r%dd_%02d.yaml" % (dim, seed))
                 with open(path, "w") as fh:
                     fh.write(text)
-                res = run(auvplan, path)
+                paths.append(path)
+            with ThreadPoolExecutor(max_workers=os.cpu_count() or 2) as pool:
+                outs = list(pool.map(lambda f: run(auvplan, f), paths))
+            for path, res in zip(paths, outs):
                 if res.get("status") != "ok" or not res.get("replans"):
                     skipped += 1
                     continue
-                rows.append(counts(res, load_boxes(path), size_of(path)))
+                rows.append(checked(os.path.basename(path),
+                                    counts(res, load_boxes(path), size_of(path))))
             table.append(summary("%d random %s maps (seeds %d to %d), one cell on the path" % (
                 args.maps, "2D 30 x 30" if dim == 2 else "3D 15^3", 1000 * dim,
                 1000 * dim + args.maps - 1), rows, skipped))
@@ -204,6 +242,11 @@ def main():
         print()
     block = buf.getvalue()
     print(block)
+    for m in mismatches:
+        print("FAIL " + m)
+    if mismatches:
+        return 1
+    print("field changes match the brute-force count on all %d runs" % (1 + 2 * args.maps))
     if args.write_doc:
         docblock.write_block(args.write_doc, "replan_cells", block)
     if args.doc:

@@ -31,6 +31,7 @@ import random
 import subprocess
 import sys
 import tempfile
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import redirect_stdout
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -105,13 +106,16 @@ def main():
         train, held = maps[:N_MAPS // 2], maps[N_MAPS // 2:]
         paper = [PAPER_MAP]
 
-        tried_train = {ck: score(auvplan, train, *ck) for ck in TRIED}
+        with ThreadPoolExecutor(max_workers=2) as pool:  # each tune has 2 jobs too
+            tried_train = dict(zip(TRIED, pool.map(lambda ck: score(auvplan, train, *ck),
+                                                   TRIED)))
+            tried_paper = dict(zip(TRIED, pool.map(lambda ck: score(auvplan, paper, *ck),
+                                                   TRIED)))
         trial = min(TRIED, key=lambda ck: (tried_train[ck], ck))
         tc, tk, n_eval = tuned(auvplan, train)
         settings = [("paper's Table 3 pick", PICKS[0]), ("paper's text pick", PICKS[1]),
                     ("trial and error over the paper's %d settings" % len(TRIED), trial),
                     ("auvplan tune (%d points)" % n_eval, (tc, tk))]
-        tried_paper = {ck: score(auvplan, paper, *ck) for ck in TRIED}
         trial_p = min(TRIED, key=lambda ck: (tried_paper[ck], ck))
         pc, pk, _ = tuned(auvplan, paper)
         paper_best = {"paper's Table 3 pick": PICKS[0], "paper's text pick": PICKS[1],
