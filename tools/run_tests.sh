@@ -135,8 +135,9 @@ sanitizer_reports() {  # sanitizer_reports DIR: prints the reports written there
 #   core.movingai.maze (over 2 min; core.movingai.arena runs the same code)
 #   reliability_huge_scenario (2 min: yaml-cpp reading 50 MB;
 #     reliability_bad_input runs every other bad scenario file)
-#   paper_tables_check (25 s: Python driving the CLI over 60 scenarios; the
-#     host stage runs it, and the CLI's own tests run here)
+#   paper_tables_check, paper_replan_cells_doc, paper_tune_vs_paper_doc
+#     (14 s of CPU in all: Python driving the CLI over ~600 runs; the host
+#     stage runs them, and the CLI's own tests run here)
 # The other heavy tests and bench_quick take < 20 s each.
 asan_ctest() {
   local reports=$logs_abs/asan-reports rc
@@ -144,7 +145,7 @@ asan_ctest() {
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:log_path=$reports/asan \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
     run_ctest "$prefix-asan" "$logs/ctest-asan.log" -LE "vcan|static|install" \
-    -E "^(core[.]movingai[.]maze|reliability_huge_scenario|paper_tables_check)$"
+    -E "^(core[.]movingai[.]maze|reliability_huge_scenario|paper_tables_check|paper_replan_cells_doc|paper_tune_vs_paper_doc)$"
   rc=$?
   sanitizer_reports "$reports" || rc=1
   return "$rc"
