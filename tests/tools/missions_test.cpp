@@ -535,8 +535,12 @@ TEST(Missions, RepairStatsFieldCountMatchesBruteForce) {
     const int w = rng.range(8, 20);
     const int h = rng.range(8, 20);
     const int r2 = rng.chance(0.5) ? 9 : 4;  // r_max 3 or 2
-    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w * h), 0U);
-    auto at = [w](int x, int y) { return static_cast<std::size_t>(x + w * y); };
+    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
+                                      0U);
+    auto at = [w](int x, int y) {
+      return static_cast<std::size_t>(x) +
+             static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
+    };
     std::ostringstream text;
     text << "grid: {size: [" << w << ", " << h << "]}\nstart: [0, 0]\ngoal: [" << w - 1 << ", "
          << h - 1 << "]\nobstacles: [";
