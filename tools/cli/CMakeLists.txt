@@ -5,6 +5,8 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(auvplan_scenario STATIC
   scenario.cpp
+  geo.cpp
+  mission_export.cpp
   run.cpp
   output.cpp
   output_file.cpp

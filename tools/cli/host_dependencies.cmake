@@ -12,6 +12,14 @@ if(NETCDF_FOUND)
 else()
   message(STATUS "auvplan: libnetcdf not found, `auvplan current import` disabled")
 endif()
+# GeographicLib (WGS84 tangent plane for `geo:`, the importer and mission
+# export). Debian ships its FindGeographicLib.cmake outside CMake's module
+# path (/usr/share/cmake/geographiclib), and a geographiclib.pc: use that.
+if(NOT PKG_CONFIG_FOUND)
+  message(FATAL_ERROR "auvplan: pkg-config is needed to find GeographicLib (libgeographiclib-dev)")
+endif()
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET GLOBAL geographiclib)
+target_link_libraries(auvplan_scenario PUBLIC PkgConfig::GEOGRAPHICLIB)
 find_package(Threads REQUIRED)
 target_link_libraries(auvplan_scenario PRIVATE Threads::Threads)
 set_source_files_properties(cmd_plot.cpp PROPERTIES COMPILE_DEFINITIONS

@@ -140,11 +140,12 @@ class Loader {
     if (!root.IsMap()) fail("(top level)", "expected a mapping of sections, got " + describe(root));
     keys(root, "",
          {"name", "description", "grid", "start", "goal", "obstacles", "cost", "vehicle", "current",
-          "events", "sensor", "waypoints"});
+          "events", "sensor", "waypoints", "geo"});
     if (root["name"]) s.name = string(root["name"], "name");
     if (root["description"]) (void)string(root["description"], "description");
 
     load_grid(required(root, "", "grid"), s);
+    if (present(root["geo"])) load_geo(root["geo"], s);
     start_ = cell(required(root, "", "start"), "start");
     goal_ = cell(required(root, "", "goal"), "goal");
     in_grid(start_, "start");
@@ -352,6 +353,41 @@ class Loader {
     s.dims = dims_;
     if (present(g["corner_cutting"]))
       s.corner_cutting = boolean(g["corner_cutting"], "grid.corner_cutting");
+  }
+
+  // `geo: {origin: [lat, lon], cell_size, depth_step, z0_depth}` (geo.h).
+  void load_geo(const YAML::Node& n, Scenario& s) const {
+    const std::string f = "geo";
+    mapping(n, f);
+    keys(n, f, {"origin", "cell_size", "depth_step", "z0_depth"});
+    GeoRef& g = s.geo;
+    const YAML::Node o = sequence(required(n, f, "origin"), f + ".origin");
+    if (o.size() != 2) {
+      fail(f + ".origin", "expected [latitude, longitude] in degrees, got " +
+                              std::to_string(o.size()) + " entries");
+    }
+    g.lat0 = number(o[0], f + ".origin[0]");
+    g.lon0 = number(o[1], f + ".origin[1]");
+    if (std::fabs(g.lat0) > 90.0)
+      fail(f + ".origin[0]", "latitude " + num(g.lat0) + " is outside [-90, 90] degrees");
+    if (std::fabs(g.lon0) > 180.0)
+      fail(f + ".origin[1]", "longitude " + num(g.lon0) + " is outside [-180, 180] degrees");
+    g.cell_size = positive(required(n, f, "cell_size"), f + ".cell_size");
+    if (dim_ == 3) {
+      g.depth_step = positive(required(n, f, "depth_step"), f + ".depth_step");
+    } else if (present(n["depth_step"])) {
+      g.depth_step = positive(n["depth_step"], f + ".depth_step");
+    }
+    if (present(n["z0_depth"])) g.z0_depth = non_negative(n["z0_depth"], f + ".z0_depth");
+    // The farthest cell centre from the origin (cell (0, 0)) is a corner.
+    const double reach = std::hypot((dims_.width - 1) * g.cell_size,  //
+                                    (dims_.height - 1) * g.cell_size);
+    if (reach > kMaxGeoExtent) {
+      fail(f + ".cell_size", "the grid reaches " + num(reach / 1000.0) +
+                                 " km from the origin, beyond the " + num(kMaxGeoExtent / 1000.0) +
+                                 " km the tangent plane is used for (smaller cells or grid)");
+    }
+    s.has_geo = true;
   }
 
   CellIn cell(const YAML::Node& n, const std::string& field) const {

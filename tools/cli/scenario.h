@@ -11,6 +11,7 @@
 
 #include "auvplan/core/cost_model.h"
 #include "auvplan/core/geometry.h"
+#include "geo.h"
 
 namespace auvplan::cli {
 
@@ -106,6 +107,8 @@ struct Scenario {
   std::vector<Event> events;  ///< file order
   SensorSpec sensor{};
   WaypointSpec waypoints{};
+  bool has_geo = false;  ///< `geo:` given (DESIGN section 10, geo.h)
+  GeoRef geo{};
 };
 
 /// Reads and validates `path`. Throws ScenarioError for every problem
