@@ -55,6 +55,13 @@ target_compile_definitions(tools_test PRIVATE
   AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_MISSIONS_MOVINGAI_DIR}")
 auvplan_tools_test(tools_missions "Missions.*" 600)
 
+# Georeference (geo:, WGS84 tangent plane) and mission export (QGC .plan,
+# QGC WPL 110, MOOS-IvP, GeoJSON), checked against GeographicLib's own
+# Geocentric forward/reverse (geo_reference.h).
+target_sources(tools_test PRIVATE geo_test.cpp mission_export_test.cpp)
+auvplan_tools_test(tools_geo "Geo.*")
+auvplan_tools_test(tools_mission_export "MissionExport.*")
+
 # Error texts, the summary's path and legend, plot's event layers.
 auvplan_tools_test(tools_cli_messages "CliMessages.*")
 # tools/run_example.sh --json: stdout is the JSON alone. It re-runs cmake

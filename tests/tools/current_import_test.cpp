@@ -1,7 +1,8 @@
 // `auvplan current import` on NetCDF fixtures made here from CDL text with
 // ncgen (netcdf-bin), and the scenario loader's `current: {file: ...}`.
-// Expected values are computed from the fixture formulas and the documented
-// flat-earth mapping, not from the importer.
+// Expected values are computed from the fixture formulas and the WGS84
+// tangent plane through an independent GeographicLib construction
+// (geo_reference.h), not from the importer.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.h"
+#include "geo_reference.h"
 #include "nc_fixtures.h"
 
 namespace auvplan::cli::test {
@@ -86,8 +88,23 @@ Field read_field(const fs::path& p) {
 
 const double kLatStep = 0.02;
 
-double lat_of(int y, double cell) { return 10.0 + y * cell / kEarthRadius * 180.0 / kPi; }
-double lon_of(int x, double cell) {
+// Where cell (x, y) is (origin 10 N, 20 E), by the reference tangent plane.
+double lat_of(int x, int y, double cell) {
+  double lat = 0.0;
+  double lon = 0.0;
+  reference_geodetic(10.0, 20.0, x * cell, y * cell, lat, lon);
+  return lat;
+}
+double lon_of(int x, int y, double cell) {
+  double lat = 0.0;
+  double lon = 0.0;
+  reference_geodetic(10.0, 20.0, x * cell, y * cell, lat, lon);
+  return lon;
+}
+// The flat-earth projection the importer used before the tangent plane
+// (mean radius 6371008.8 m), for the bound on the change.
+double old_lat_of(int y, double cell) { return 10.0 + y * cell / kEarthRadius * 180.0 / kPi; }
+double old_lon_of(int x, double cell) {
   return 20.0 + x * cell / (kEarthRadius * std::cos(10.0 * kPi / 180.0)) * 180.0 / kPi;
 }
 
@@ -112,8 +129,8 @@ TEST(CurrentImport, Packed2dByStandardNameDepthMean) {
     for (int x = 0; x < 4; ++x) {
       const std::size_t i = static_cast<std::size_t>(x + 4 * y);
       // bilinear of a linear function is exact; mean of depth levels 0 and 1
-      const double fi = (lon_of(x, 2000) - 20.0) / kLatStep;
-      const double fj = (lat_of(y, 2000) - 10.0) / kLatStep;
+      const double fi = (lon_of(x, y, 2000) - 20.0) / kLatStep;
+      const double fj = std::max(0.0, (lat_of(x, y, 2000) - 10.0) / kLatStep);  // edge: clamped
       const double u = (1000 + 100 * fj + 10 * fi + 0.5) * 0.0005;
       EXPECT_NEAR(f.u[i], u, 2e-5) << x << "," << y;
       EXPECT_NEAR(f.v[i], 0.1 + 0.002 * 2.5, 1e-6) << x << "," << y;
@@ -163,8 +180,8 @@ TEST(CurrentImport, Trilinear3dLayers) {
     for (int y = 0; y < 2; ++y) {
       for (int x = 0; x < 3; ++x) {
         const std::size_t i = static_cast<std::size_t>(x + 3 * (y + 2 * z));
-        const double fi = (lon_of(x, 1500) - 20.0) / kLatStep;
-        const double fj = (lat_of(y, 1500) - 10.0) / kLatStep;
+        const double fi = (lon_of(x, y, 1500) - 20.0) / kLatStep;
+        const double fj = std::max(0.0, (lat_of(x, y, 1500) - 10.0) / kLatStep);
         const double fk = z * 5.0 / 10.0;  // layer depth 5 z m, levels every 10 m
         EXPECT_NEAR(f.u[i], (1000 + 100 * fj + 10 * fi + fk) * 0.0005, 1e-5) << x << y << z;
         EXPECT_NEAR(f.v[i], 0.1 + 0.002 * 5 * fk, 1e-6);
@@ -174,14 +191,67 @@ TEST(CurrentImport, Trilinear3dLayers) {
   }
 }
 
-// Fixture B (nc_fixtures.h). The grid cells sit on the data points (0.01
-// degrees = 1111.9508 m at the equator).
+// The change from the flat-earth projection (mean radius, before the
+// tangent plane) is the projection error only: cell positions move by at
+// most B(d) = 0.006 d + d^2 (1 + |tan lat0|) / R metres at distance d from
+// the origin (radii of curvature within 0.6 % of the mean radius; the
+// plane's curvature), so an imported value moves by at most |grad u| B(d).
+TEST(CurrentImport, ProjectionChangeIsBounded) {
+  if (!have_ncgen()) GTEST_SKIP() << "SKIPPED: ncgen (netcdf-bin) not installed";
+  const fs::path nc = make_nc("abound", cdl_a());
+  const int w = 17;
+  const int h = 13;
+  const double cell = 500.0;
+  const fs::path grid = scenario("gbound.yaml", "grid: {size: [17, 13]}\nstart: [0, 0]\ngoal: [16, 12]\n");
+  const fs::path out = dir() / "abound.txt";
+  const Outcome o = run_cli({"current", "import", nc.string(), "--grid", grid.string(), "--origin",
+                             "10,20", "--cell-size", "500", "--time", "0", "--depth-range", "0:10",
+                             "-o", out.string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const Field f = read_field(out);
+  ASSERT_EQ(f.u.size(), static_cast<std::size_t>(w * h));
+  // u = (1000 + 100 j + 10 i + 0.5) 0.0005 with j, i in steps of 0.02 degrees
+  const double du_dlat = 100 * 0.0005 / kLatStep;  // per degree
+  const double du_dlon = 10 * 0.0005 / kLatStep;
+  const double tan0 = std::tan(10.0 * kPi / 180.0);
+  double worst_move = 0.0;  // metres, and as a fraction of the bound
+  double worst_ratio = 0.0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const double lat = lat_of(x, y, cell);
+      const double lon = lon_of(x, y, cell);
+      const double old_lat = old_lat_of(y, cell);
+      const double old_lon = old_lon_of(x, cell);
+      const double d = std::hypot(x * cell, y * cell);
+      const double bound = 0.006 * d + d * d * (1.0 + tan0) / kEarthRadius + 1e-6;  // + rounding
+      const double moved = small_distance_m(lat, lon, old_lat, old_lon);
+      EXPECT_LE(moved, bound) << x << "," << y;
+      worst_move = std::max(worst_move, moved);
+      if (d > 0.0) worst_ratio = std::max(worst_ratio, moved / bound);
+      const std::size_t i = static_cast<std::size_t>(x + w * y);
+      const double old_u =
+          (1000 + 100 * std::max(0.0, (old_lat - 10.0) / kLatStep) + 10 * (old_lon - 20.0) / kLatStep +
+           0.5) *
+          0.0005;
+      const double value_bound = du_dlat * std::fabs(lat - old_lat) + du_dlon * std::fabs(lon - old_lon);
+      EXPECT_LE(std::fabs(f.u[i] - old_u), value_bound + 2e-5) << x << "," << y;
+    }
+  }
+  // the bound is of the right size: the largest move is a good part of it
+  EXPECT_GT(worst_ratio, 0.3) << worst_move;
+  RecordProperty("worst_move_m", std::to_string(worst_move));
+}
+
+// Fixture B (nc_fixtures.h). The grid rows sit on the data's latitudes
+// (0.01 degrees of the WGS84 meridian at the equator, a (1 - e^2) radians);
+// the columns fall at 0.01 (1 - e^2) degrees of longitude.
 TEST(CurrentImport, FillValuesAreUnknownZero) {
   if (!have_ncgen()) GTEST_SKIP() << "SKIPPED: ncgen (netcdf-bin) not installed";
   const fs::path nc = make_nc("b", cdl_b());
   const fs::path grid = scenario("gb.yaml", "grid: {size: [7, 6]}\nstart: [0, 0]\ngoal: [6, 5]\n");
   const fs::path out = dir() / "b.txt";
-  const double cell = kEarthRadius * kPi / 180.0 * 0.01;
+  const double f = GeographicLib::Constants::WGS84_f();
+  const double cell = GeographicLib::Constants::WGS84_a() * (1.0 - f * (2.0 - f)) * kPi / 180.0 * 0.01;
   std::ostringstream cs;
   cs.precision(12);
   cs << cell;
@@ -192,15 +262,22 @@ TEST(CurrentImport, FillValuesAreUnknownZero) {
   const json j = json::parse(o.out);
   EXPECT_GE(j["unknown"].get<int>(), 1);
   EXPECT_LE(j["unknown"].get<int>(), 9);
-  const Field f = read_field(out);
-  ASSERT_EQ(f.u.size(), 42U);
+  const Field fb = read_field(out);
+  ASSERT_EQ(fb.u.size(), 42U);
   const auto at = [](int x, int y) { return static_cast<std::size_t>(x + 7 * y); };
-  EXPECT_EQ(f.u[at(3, 2)], 0.0);  // the middle of the land block: unknown -> zero
-  EXPECT_EQ(f.v[at(3, 2)], 0.0);
-  EXPECT_NEAR(f.u[at(0, 0)], 0.0, 1e-6);
-  EXPECT_NEAR(f.u[at(6, 5)], 0.6, 1e-5);
-  EXPECT_NEAR(f.v[at(6, 0)], 0.05, 1e-6);
-  EXPECT_NEAR(f.u[at(3, 5)], 0.3, 1e-5);
+  // u = 0.1 per 0.01 degree of longitude: 10 * lon
+  const auto u_at = [&](int x, int y) {
+    double lat = 0.0;
+    double lon = 0.0;
+    reference_geodetic(0.0, 0.0, x * cell, y * cell, lat, lon);
+    return 10.0 * lon;
+  };
+  EXPECT_EQ(fb.u[at(3, 2)], 0.0);  // the middle of the land block: unknown -> zero
+  EXPECT_EQ(fb.v[at(3, 2)], 0.0);
+  EXPECT_NEAR(fb.u[at(0, 0)], 0.0, 1e-6);
+  EXPECT_NEAR(fb.u[at(6, 5)], u_at(6, 5), 1e-5);
+  EXPECT_NEAR(fb.v[at(6, 0)], 0.05, 1e-6);
+  EXPECT_NEAR(fb.u[at(3, 5)], u_at(3, 5), 1e-5);
   EXPECT_NE(read_text(out).find("unknown cells (land or fill: zero current)"), std::string::npos);
 }
 

@@ -29,6 +29,7 @@
 
 #include "commands.h"
 #include "current_file.h"
+#include "geo.h"
 #include "netcdf_header_check.h"
 #include "output.h"
 #include "scenario.h"
@@ -42,8 +43,8 @@ namespace auvplan::cli {
 namespace {
 
 const char* const kHelp =
-    "usage: auvplan current import FILE.nc --grid SCENARIO --origin LAT,LON\n"
-    "                              --cell-size METRES -o FIELD.txt\n"
+    "usage: auvplan current import FILE.nc --grid SCENARIO [--origin LAT,LON]\n"
+    "                              [--cell-size METRES] -o FIELD.txt\n"
     "                              [--u VAR] [--v VAR] [--w VAR] [--time T]\n"
     "                              [--depth-range A:B] [--json]\n"
     "                              [--max-memory MB] [--max-cpu S]\n"
@@ -58,9 +59,12 @@ const char* const kHelp =
     "                   variables have no time axis or it has one value\n"
     "  --depth-range A:B  metres, positive down. 3D: layer z is at depth\n"
     "                   A + z (B - A) / (D - 1); 2D: the mean over the file's\n"
-    "                   levels in [A, B]. Needed when the data has a depth axis\n"
+    "                   levels in [A, B]. Needed when the data has a depth axis,\n"
+    "                   except for a 3D grid with geo: (its layer depths)\n"
     "  --origin LAT,LON degrees: the centre of cell [0, 0]; +x east, +y north\n"
-    "  --cell-size M    horizontal cell size in metres (flat earth about origin)\n"
+    "  --cell-size M    horizontal cell size in metres\n"
+    "                   (both default to the grid scenario's geo:, and must\n"
+    "                   agree with it; WGS84 tangent plane at the origin)\n"
     "  -o FILE          output current field file\n"
     "  --json           print a JSON summary on stdout\n"
     "  --max-memory MB  address-space limit of the parsing process (default 1024)\n"
@@ -119,8 +123,11 @@ struct Bracket {
   double w1 = 0.0;  ///< weight of i1 (1 - w1 for i0)
 };
 
-// Coordinates must be strictly monotonic; false if t is outside them.
-bool bracket(const std::vector<double>& c, double t, Bracket& b) {
+// Coordinates must be strictly monotonic; false if t is outside them by
+// more than `edge_slack` times the spacing at the nearer end (lat/lon: a cell
+// centre on the data's edge row may miss it by the tangent plane's curvature,
+// centimetres; it takes the edge value).
+bool bracket(const std::vector<double>& c, double t, Bracket& b, double edge_slack = 0.0) {
   const std::size_t n = c.size();
   if (n == 1) {
     b = Bracket{0, 0, 0.0};
@@ -129,8 +136,12 @@ bool bracket(const std::vector<double>& c, double t, Bracket& b) {
   const bool up = c[n - 1] > c[0];
   const double lo = up ? c[0] : c[n - 1];
   const double hi = up ? c[n - 1] : c[0];
+  const double spacing = t < 0.5 * (lo + hi) ? std::fabs(up ? c[1] - c[0] : c[n - 2] - c[n - 1])
+                                             : std::fabs(up ? c[n - 1] - c[n - 2] : c[0] - c[1]);
   const double eps = 1e-9 * std::max(1.0, std::fabs(hi - lo));
-  if (t < lo - eps || t > hi + eps) return false;
+  const double edge = std::max(eps, edge_slack * spacing);
+  if (t < lo - edge || t > hi + edge) return false;
+  t = std::clamp(t, lo, hi);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     const double a = c[i];
     const double z = c[i + 1];
@@ -322,6 +333,7 @@ struct Options {
   double time = 0.0;
   bool have_depth = false;
   double depth_a = 0.0, depth_b = 0.0;
+  bool have_origin = false;
   double lat0 = 0.0, lon0 = 0.0, cell = 0.0;
   std::string write_to;  ///< where import() writes (a temporary renamed to `out`)
   unsigned long max_memory_mb = 1024;
@@ -335,6 +347,38 @@ nlohmann::ordered_json import(const Options& o) {
   } catch (const ScenarioError& e) {
     throw ImportError(e.what());
   }
+  // The georeference: the scenario's geo:, or --origin/--cell-size (which
+  // must then agree with it).
+  GeoRef geo;
+  if (s.has_geo) {
+    geo = s.geo;
+    const bool same_origin = !o.have_origin || (o.lat0 == geo.lat0 && o.lon0 == geo.lon0);
+    const bool same_cell = o.cell <= 0.0 || o.cell == geo.cell_size;
+    if (!same_origin || !same_cell) {
+      throw ImportError(o.grid + ": geo: " +
+                        std::string(!same_origin ? "--origin" : "--cell-size") +
+                        " differs from the scenario's georeference (drop the option or edit geo:)");
+    }
+  } else {
+    if (!o.have_origin || o.cell <= 0.0)
+      throw ImportError(o.grid + ": geo: missing: give --origin and --cell-size, or geo: in the "
+                                 "grid scenario");
+    geo.lat0 = o.lat0;
+    geo.lon0 = o.lon0;
+    geo.cell_size = o.cell;
+    const double reach =
+        std::hypot((s.dims.width - 1) * o.cell, (s.dims.height - 1) * o.cell);
+    if (reach > kMaxGeoExtent) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "--cell-size: the grid reaches %g km from the origin, beyond the %g km the "
+                    "tangent plane is used for",
+                    reach / 1000.0, kMaxGeoExtent / 1000.0);
+      throw ImportError(o.grid + ": " + buf);
+    }
+  }
+  const GeoFrame frame(geo);
+  const bool geo_layers = s.dim == 3 && s.has_geo;  // layer depths from geo:
   NcFile nc(o.nc);
   auto pick = [&](const std::string& given, const char* standard, bool required) {
     const std::string key = given.empty() ? standard : given;
@@ -425,18 +469,37 @@ nlohmann::ordered_json import(const Options& o) {
   // Depths to sample: one per 3D layer, or the levels averaged for 2D.
   const bool has_z = where[2] >= 0;
   const DimInfo* zd = has_z ? &ref.dims[static_cast<std::size_t>(where[2])] : nullptr;
-  if (has_z && !o.have_depth) nc.fail("--depth-range is needed: the data has a depth axis");
-  if (o.have_depth) {
-    if (o.depth_a < 0.0 || o.depth_b < o.depth_a)
+  if (has_z && !o.have_depth && !geo_layers)
+    nc.fail("--depth-range is needed: the data has a depth axis");
+  double depth_a = o.depth_a;
+  double depth_b = o.depth_b;
+  if (geo_layers) {
+    // the scenario's layers; a --depth-range must name the same ones
+    const double a = geo.z0_depth;
+    const double b = geo.z0_depth + (s.dims.depth - 1) * geo.depth_step;
+    if (o.have_depth && (std::fabs(o.depth_a - a) > 1e-9 * std::max(1.0, a) ||
+                         std::fabs(o.depth_b - b) > 1e-9 * std::max(1.0, b))) {
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    ": geo: --depth-range %g:%g differs from the layers' depths %g:%g "
+                    "(z0_depth, depth_step)",
+                    o.depth_a, o.depth_b, a, b);
+      throw ImportError(o.grid + buf);
+    }
+    depth_a = a;
+    depth_b = b;
+  }
+  if (o.have_depth || geo_layers) {
+    if (depth_a < 0.0 || depth_b < depth_a)
       throw ImportError("--depth-range: need 0 <= A <= B (metres, positive down)");
     if (has_z) {
       const double lo = std::min(zd->coord.front(), zd->coord.back());
       const double hi = std::max(zd->coord.front(), zd->coord.back());
-      if (o.depth_a < lo - 1e-9 || o.depth_b > hi + 1e-9) {
+      if (depth_a < lo - 1e-9 || depth_b > hi + 1e-9) {
         char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "--depth-range %g:%g is outside the data's depths %g to %g m", o.depth_a,
-                      o.depth_b, lo, hi);
+        std::snprintf(buf, sizeof buf, "%s %g:%g is outside the data's depths %g to %g m",
+                      o.have_depth ? "--depth-range" : "the grid's layer depths (geo:)", depth_a,
+                      depth_b, lo, hi);
         nc.fail(buf);
       }
     }
@@ -451,18 +514,18 @@ nlohmann::ordered_json import(const Options& o) {
       samples.push_back(Bracket{});
     } else if (s.dim == 3) {
       const double d =
-          layers == 1 ? o.depth_a : o.depth_a + (o.depth_b - o.depth_a) * z / (layers - 1);
+          layers == 1 ? depth_a : depth_a + (depth_b - depth_a) * z / (layers - 1);
       Bracket b;
       (void)bracket(zd->coord, d, b);
       samples.push_back(b);
     } else {
       for (std::size_t k = 0; k < zd->len; ++k) {
-        if (zd->coord[k] >= o.depth_a - 1e-9 && zd->coord[k] <= o.depth_b + 1e-9)
+        if (zd->coord[k] >= depth_a - 1e-9 && zd->coord[k] <= depth_b + 1e-9)
           samples.push_back(Bracket{k, k, 0.0});
       }
       if (samples.empty()) {
         Bracket b;
-        (void)bracket(zd->coord, 0.5 * (o.depth_a + o.depth_b), b);
+        (void)bracket(zd->coord, 0.5 * (depth_a + depth_b), b);
         samples.push_back(b);
       }
     }
@@ -480,11 +543,8 @@ nlohmann::ordered_json import(const Options& o) {
     return f;
   };
 
-  // Local flat earth about the origin (cell [0, 0] centre).
-  constexpr double kEarthRadius = 6371008.8;  // mean radius, m
-  constexpr double kPi = 3.14159265358979323846;
-  const double deg = 180.0 / kPi;
-  const double coslat = std::cos(o.lat0 / deg);
+  // Cell centres to lat/lon: the WGS84 tangent plane at the origin (geo.h).
+  constexpr double kEdgeSlack = 0.01;  // of the data's spacing (bracket())
   const bool lon360 = std::max(xd.coord.front(), xd.coord.back()) > 180.0;
 
   CurrentGrid g;
@@ -496,24 +556,26 @@ nlohmann::ordered_json import(const Options& o) {
   double max_speed = 0.0;
   for (std::int32_t z = 0; z < layers; ++z) {
     for (std::int32_t y = 0; y < s.dims.height; ++y) {
-      const double lat = o.lat0 + y * o.cell / kEarthRadius * deg;
-      Bracket by;
-      if (!bracket(yd.coord, lat, by)) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "grid row y = %d (latitude %.5f) is outside the data's latitudes", y, lat);
-        nc.fail(buf);
-      }
       for (std::int32_t x = 0; x < s.dims.width; ++x) {
-        double lon = o.lon0 + x * o.cell / (kEarthRadius * coslat) * deg;
+        double lat = 0.0;
+        double lon = 0.0;
+        frame.to_geodetic(x * geo.cell_size, y * geo.cell_size, lat, lon);
+        Bracket by;
+        if (!bracket(yd.coord, lat, by, kEdgeSlack)) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf,
+                        "grid cell [%d, %d] (latitude %.5f) is outside the data's latitudes", x,
+                        y, lat);
+          nc.fail(buf);
+        }
         if (lon360 && lon < 0.0) lon += 360.0;
         if (!lon360 && lon > 180.0) lon -= 360.0;
         Bracket bx;
-        if (!bracket(xd.coord, lon, bx)) {
+        if (!bracket(xd.coord, lon, bx, kEdgeSlack)) {
           char buf[200];
           std::snprintf(buf, sizeof buf,
-                        "grid column x = %d (longitude %.5f) is outside the data's longitudes", x,
-                        lon);
+                        "grid cell [%d, %d] (longitude %.5f) is outside the data's longitudes", x,
+                        y, lon);
           nc.fail(buf);
         }
         Vec3 sum = Vec3::Zero();
@@ -559,8 +621,9 @@ nlohmann::ordered_json import(const Options& o) {
     }
   }
   char origin[160];
-  std::snprintf(origin, sizeof origin, "origin %.6f, %.6f (cell [0, 0]), cell size %g m", o.lat0,
-                o.lon0, o.cell);
+  std::snprintf(origin, sizeof origin,
+                "origin %.9f, %.9f (cell [0, 0]), cell size %g m, WGS84 tangent plane", geo.lat0,
+                geo.lon0, geo.cell_size);
   std::vector<std::string> comments = {
       "imported by auvplan current import from " + o.nc,
       std::string("u = ") + vars[0].name + ", v = " + vars[1].name +
@@ -816,7 +879,6 @@ int current_command(const std::vector<std::string>& args) {
 #else
   Options o;
   bool json = false;
-  bool have_origin = false;
   for (std::size_t i = 1; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
@@ -844,7 +906,9 @@ int current_command(const std::vector<std::string>& args) {
       if (a == "-o") o.out = v;
       if (a == "--time") ok = o.have_time = parse_number(v, o.time);
       if (a == "--depth-range") ok = o.have_depth = parse_pair(v, ':', o.depth_a, o.depth_b);
-      if (a == "--origin") ok = have_origin = parse_pair(v, ',', o.lat0, o.lon0);
+      if (a == "--origin")
+        ok = o.have_origin = parse_pair(v, ',', o.lat0, o.lon0) && std::fabs(o.lat0) <= 90.0 &&
+                             std::fabs(o.lon0) <= 180.0;
       if (a == "--cell-size") ok = parse_number(v, o.cell) && o.cell > 0.0;
       if (a == "--max-memory") ok = parse_limit(v, 64, 1UL << 20, o.max_memory_mb);
       if (a == "--max-cpu") ok = parse_limit(v, 1, 86400, o.max_cpu_s);
@@ -864,14 +928,9 @@ int current_command(const std::vector<std::string>& args) {
     }
     o.nc = a;
   }
-  if (o.nc.empty() || o.grid.empty() || o.out.empty() || !have_origin || o.cell <= 0.0) {
-    std::cerr << "auvplan current import: need FILE.nc, --grid, --origin, --cell-size and -o\n"
-              << kHelp;
+  if (o.nc.empty() || o.grid.empty() || o.out.empty()) {
+    std::cerr << "auvplan current import: need FILE.nc, --grid and -o\n" << kHelp;
     return kExitUsage;
-  }
-  if (std::fabs(o.lat0) >= 89.0) {
-    std::cerr << "auvplan current import: --origin latitude must be within +-89 degrees\n";
-    return 3;
   }
   // Written to a temporary next to the output, renamed over it on success:
   // FIELD.txt is never left half-written, whatever happens to the parser.

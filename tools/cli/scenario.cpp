@@ -383,7 +383,7 @@ class Loader {
     const double reach = std::hypot((dims_.width - 1) * g.cell_size,  //
                                     (dims_.height - 1) * g.cell_size);
     if (reach > kMaxGeoExtent) {
-      fail(f + ".cell_size", "the grid reaches " + num(reach / 1000.0) +
+      fail(f + ".cell_size", "the grid reaches " + num(std::round(reach / 100.0) / 10.0) +
                                  " km from the origin, beyond the " + num(kMaxGeoExtent / 1000.0) +
                                  " km the tangent plane is used for (smaller cells or grid)");
     }
