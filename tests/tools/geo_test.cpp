@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <sstream>
 #include <string>
 
 #include "geo.h"
@@ -62,8 +63,10 @@ TEST(Geo, RoundTripEveryCellOf1024SquaredAt1mAnd100m) {
     EXPECT_EQ(w.wrong_cells, 0) << "cell " << cell;
     EXPECT_LT(w.vs_reference, 1e-3) << "cell " << cell;
     EXPECT_LT(w.plane, 1e-3) << "cell " << cell;
-    RecordProperty(cell == 1.0 ? "max_error_m_1m" : "max_error_m_100m",
-                   std::to_string(w.vs_reference));
+    std::ostringstream t;
+    t.precision(3);
+    t << w.vs_reference << " m vs reference, " << w.plane << " m plane residual";
+    RecordProperty(cell == 1.0 ? "max_error_1m_cells" : "max_error_100m_cells", t.str());
   }
 }
 

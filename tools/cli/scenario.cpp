@@ -384,7 +384,8 @@ class Loader {
                                     (dims_.height - 1) * g.cell_size);
     if (reach > kMaxGeoExtent) {
       fail(f + ".cell_size", "the grid reaches " + num(std::round(reach / 100.0) / 10.0) +
-                                 " km from the origin, beyond the " + num(kMaxGeoExtent / 1000.0) +
+                                 " km from the origin, beyond the " +
+                                 std::to_string(static_cast<long>(kMaxGeoExtent / 1000.0)) +
                                  " km the tangent plane is used for (smaller cells or grid)");
     }
     s.has_geo = true;
