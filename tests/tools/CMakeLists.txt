@@ -57,9 +57,10 @@ auvplan_tools_test(tools_missions "Missions.*" 600)
 
 # Georeference (geo:, WGS84 tangent plane) and mission export (QGC .plan,
 # QGC WPL 110, MOOS-IvP, GeoJSON), checked against GeographicLib's own
-# Geocentric forward/reverse (geo_reference.h).
-target_sources(tools_test PRIVATE geo_test.cpp mission_export_test.cpp)
-auvplan_tools_test(tools_geo "Geo.*")
+# Geocentric forward/reverse (geo_reference.h); ROS map_server maps as
+# obstacles.
+target_sources(tools_test PRIVATE geo_test.cpp mission_export_test.cpp rosmap_test.cpp)
+auvplan_tools_test(tools_geo "Geo.*:RosMap.*")
 auvplan_tools_test(tools_mission_export "MissionExport.*")
 
 # Error texts, the summary's path and legend, plot's event layers.

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -67,12 +68,15 @@ std::string num(double v) {
   s.precision(17);
   s << v;
   std::string t = s.str();
-  // prefer the shortest form that reads back the same
+  // prefer the shortest form that reads back the same, without an exponent
+  // for ordinary magnitudes ("10", not "1e+01")
   for (int p = 1; p <= 17; ++p) {
     std::ostringstream q;
     q.precision(p);
     q << v;
-    if (std::stod(q.str()) == v) return q.str();
+    const bool exponent = q.str().find('e') != std::string::npos;
+    if (std::stod(q.str()) == v && (!exponent || std::fabs(v) >= 1e15 || std::fabs(v) < 1e-4))
+      return q.str();
   }
   return t;
 }
@@ -356,7 +360,7 @@ class Loader {
   }
 
   // `geo: {origin: [lat, lon], cell_size, depth_step, z0_depth}` (geo.h).
-  void load_geo(const YAML::Node& n, Scenario& s) const {
+  void load_geo(const YAML::Node& n, Scenario& s) {
     const std::string f = "geo";
     mapping(n, f);
     keys(n, f, {"origin", "cell_size", "depth_step", "z0_depth"});
@@ -389,6 +393,7 @@ class Loader {
                                  " km the tangent plane is used for (smaller cells or grid)");
     }
     s.has_geo = true;
+    geo_ = &s.geo;
   }
 
   CellIn cell(const YAML::Node& n, const std::string& field) const {
@@ -459,18 +464,20 @@ class Loader {
     return Box{to_cell(lo), to_cell(hi), field};
   }
 
-  // One obstacle entry: {box: ...}, {cell: ...} or (static only) {movingai: ...}.
+  // One obstacle entry: {box: ...}, {cell: ...} or (static only) {movingai: ...}
+  // or {rosmap: ...}.
   void obstacle(const YAML::Node& n, const std::string& field, bool allow_map,
                 std::vector<Box>& out) {
     mapping(n, field);
     if (allow_map) {
-      keys(n, field, {"box", "cell", "movingai"});
+      keys(n, field, {"box", "cell", "movingai", "rosmap"});
     } else {
       keys(n, field, {"box", "cell"});
     }
     if (n.size() != 1) {
       fail(field,
-           allow_map ? "give exactly one of box, cell, movingai" : "give exactly one of box, cell");
+           allow_map ? "give exactly one of box, cell, movingai, rosmap"
+                     : "give exactly one of box, cell");
     }
     if (n["box"]) {
       out.push_back(box(n["box"], field + ".box"));
@@ -479,9 +486,194 @@ class Loader {
       const CellIn c = cell(n["cell"], f);
       in_grid(c, f);
       out.push_back(Box{to_cell(c), to_cell(c), f});
-    } else {
+    } else if (n["movingai"]) {
       movingai(n["movingai"], field + ".movingai", out);
+    } else {
+      rosmap(n["rosmap"], field + ".rosmap", out);
     }
+  }
+
+  // The ROS map_server format: a YAML file (image, resolution, origin,
+  // occupied_thresh, free_thresh, negate, mode) and its PGM image. A pixel's
+  // occupancy is p = (maxval - v) / maxval (v / maxval with negate: 1); p >
+  // occupied_thresh is an obstacle, p < free_thresh free, else unknown
+  // (an obstacle unless `unknown: free`). Image row 0 is the top: y = H - 1.
+  void rosmap(const YAML::Node& n, const std::string& field, std::vector<Box>& out) const {
+    if (dim_ != 2) fail(field, "ROS maps are 2D but the grid is 3D");
+    std::string rel;
+    bool unknown_blocked = true;
+    if (n.IsMap()) {
+      keys(n, field, {"file", "unknown"});
+      rel = string(required(n, field, "file"), field + ".file");
+      if (present(n["unknown"])) {
+        const std::string u = string(n["unknown"], field + ".unknown");
+        if (u != "obstacle" && u != "free")
+          fail(field + ".unknown", "unknown policy \"" + u + "\" (expected obstacle or free)");
+        unknown_blocked = u == "obstacle";
+      }
+    } else {
+      rel = string(n, field);
+    }
+    std::filesystem::path p(rel);
+    if (p.is_relative()) p = std::filesystem::path(file_).parent_path() / p;
+    auto bad = [&](const std::string& key, const std::string& why) {
+      fail(field, rel + ": " + key + ": " + why);
+    };
+    if (std::filesystem::is_directory(p)) bad("(file)", "is a directory");
+    YAML::Node m;
+    try {
+      m = YAML::LoadFile(p.string());
+    } catch (const YAML::BadFile&) {
+      bad("(file)", std::string("cannot open (") + std::strerror(errno) + ")");
+    } catch (const YAML::Exception& e) {
+      bad("line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+    }
+    if (!m.IsMap()) bad("(top level)", "expected a mapping (image, resolution, origin, ...)");
+    static const char* const kKeys[] = {"image",       "resolution", "origin", "occupied_thresh",
+                                        "free_thresh", "negate",     "mode"};
+    for (const auto& kv : m) {
+      const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
+      bool ok = false;
+      for (const char* name : kKeys) ok = ok || k == name;
+      if (!ok) bad(k.empty() ? "(top level)" : k, "unknown key (expected image, resolution, origin, "
+                                                  "occupied_thresh, free_thresh, negate, mode)");
+    }
+    auto num_key = [&](const char* key, double lo, double hi) {
+      if (!present(m[key])) bad(key, "missing (required)");
+      double v = 0.0;
+      const YAML::Node k = m[key];
+      if (!k.IsScalar() || k.Tag() == "!" || !YAML::convert<double>::decode(k, v) ||
+          !std::isfinite(v))
+        bad(key, "expected a number, got " + describe(k));
+      if (v < lo || v > hi) bad(key, num(v) + " is outside [" + num(lo) + ", " + num(hi) + "]");
+      return v;
+    };
+    if (!present(m["image"]) || !m["image"].IsScalar()) bad("image", "missing (required)");
+    const double resolution = num_key("resolution", 0.0, 1e9);
+    if (!(resolution > 0.0)) bad("resolution", "0 is not positive");
+    const double occupied = num_key("occupied_thresh", 0.0, 1.0);
+    const double free_t = num_key("free_thresh", 0.0, 1.0);
+    if (free_t > occupied)
+      bad("free_thresh", num(free_t) + " > occupied_thresh " + num(occupied));
+    bool negate = false;
+    if (present(m["negate"])) {
+      const YAML::Node k = m["negate"];
+      long long i = 0;
+      if (YAML::convert<long long>::decode(k, i) && (i == 0 || i == 1)) {
+        negate = i == 1;
+      } else if (!YAML::convert<bool>::decode(k, negate)) {
+        bad("negate", "expected 0 or 1, got " + describe(k));
+      }
+    }
+    if (present(m["mode"])) {
+      const std::string mode = m["mode"].IsScalar() ? m["mode"].Scalar() : "";
+      if (mode != "trinary" && mode != "scale")
+        bad("mode", "\"" + mode + "\" is not supported (trinary or scale: thresholds decide)");
+    }
+    if (present(m["origin"])) {
+      const YAML::Node o = m["origin"];
+      if (!o.IsSequence() || o.size() != 3) bad("origin", "expected [x, y, yaw]");
+    }
+    if (geo_ != nullptr && std::fabs(resolution - geo_->cell_size) > 1e-9 * geo_->cell_size) {
+      bad("resolution", num(resolution) + " m differs from geo.cell_size " +
+                            num(geo_->cell_size) + " m: the map's pixels must be the grid's cells");
+    }
+    std::filesystem::path img(m["image"].Scalar());
+    if (img.is_relative()) img = p.parent_path() / img;
+    std::vector<std::uint16_t> pix;
+    long long w = 0;
+    long long h = 0;
+    long long maxval = 0;
+    const std::string why = read_pgm(img, pix, w, h, maxval);
+    if (!why.empty()) bad("image", m["image"].Scalar() + ": " + why);
+    if (w != dims_.width || h != dims_.height) {
+      bad("image", m["image"].Scalar() + " is " + std::to_string(w) + " x " + std::to_string(h) +
+                       " pixels but grid.size is " + format_dims(dims_, dim_));
+    }
+    for (long long r = 0; r < h; ++r) {
+      const auto y = static_cast<std::int32_t>(h - 1 - r);
+      std::int32_t run = -1;
+      for (std::int32_t x = 0; x <= static_cast<std::int32_t>(w); ++x) {
+        bool blocked = false;
+        if (x < w) {
+          const double v =
+              static_cast<double>(pix[static_cast<std::size_t>(r * w + x)]) / static_cast<double>(maxval);
+          const double occ = negate ? v : 1.0 - v;
+          blocked = occ > occupied || (occ >= free_t && unknown_blocked);
+        }
+        if (blocked && run < 0) run = x;
+        if (!blocked && run >= 0) {
+          out.push_back(Box{Cell{run, y, 0}, Cell{x - 1, y, 0}, field});
+          run = -1;
+        }
+      }
+    }
+  }
+
+  // Netpbm PGM, P5 (binary, 1 or 2 bytes big-endian per sample) or P2
+  // (ASCII); "" or why not. O(file size).
+  static std::string read_pgm(const std::filesystem::path& p, std::vector<std::uint16_t>& pix,
+                              long long& w, long long& h, long long& maxval) {
+    if (std::filesystem::is_directory(p)) return "is a directory";
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return std::string("cannot open (") + std::strerror(errno) + ")";
+    std::ostringstream all;
+    all << in.rdbuf();
+    const std::string t = all.str();
+    std::size_t i = 0;
+    auto skip = [&] {
+      while (i < t.size()) {
+        if (t[i] == '#') {
+          while (i < t.size() && t[i] != '\n') ++i;
+        } else if (std::isspace(static_cast<unsigned char>(t[i])) != 0) {
+          ++i;
+        } else {
+          break;
+        }
+      }
+    };
+    auto integer = [&](long long& v) {
+      skip();
+      const std::size_t s0 = i;
+      v = 0;
+      while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i])) != 0 && i - s0 < 9) {
+        v = v * 10 + (t[i] - '0');
+        ++i;
+      }
+      return i > s0 && (i >= t.size() || std::isdigit(static_cast<unsigned char>(t[i])) == 0);
+    };
+    if (t.size() < 2 || t[0] != 'P' || (t[1] != '5' && t[1] != '2'))
+      return "not a PGM image (magic P5 or P2)";
+    const bool binary = t[1] == '5';
+    i = 2;
+    if (!integer(w) || !integer(h) || !integer(maxval)) return "bad PGM header";
+    if (w < 1 || h < 1 || w > 0x7FFFFFF0 / h) return "bad PGM size";
+    if (maxval < 1 || maxval > 65535) return "maxval " + std::to_string(maxval) + " outside 1..65535";
+    const auto count = static_cast<std::size_t>(w * h);
+    pix.assign(count, 0);
+    if (binary) {
+      ++i;  // the single whitespace byte after maxval
+      const std::size_t bytes = maxval > 255 ? 2 : 1;
+      if (t.size() < i + count * bytes)
+        return "truncated: " + std::to_string(count) + " pixels need " +
+               std::to_string(count * bytes) + " bytes, " + std::to_string(t.size() - std::min(i, t.size())) + " present";
+      for (std::size_t k = 0; k < count; ++k) {
+        const auto b0 = static_cast<unsigned char>(t[i + k * bytes]);
+        pix[k] = bytes == 1 ? b0
+                            : static_cast<std::uint16_t>(
+                                  (b0 << 8U) | static_cast<unsigned char>(t[i + k * bytes + 1]));
+      }
+    } else {
+      for (std::size_t k = 0; k < count; ++k) {
+        long long v = 0;
+        if (!integer(v)) return "pixel " + std::to_string(k) + ": not a number";
+        pix[k] = static_cast<std::uint16_t>(std::min(v, 65535LL));
+      }
+    }
+    for (const std::uint16_t v : pix) {
+      if (v > maxval) return "a pixel exceeds maxval " + std::to_string(maxval);
+    }
+    return "";
   }
 
   // The Moving AI benchmark map format: "type octile", "height H",
@@ -910,6 +1102,7 @@ class Loader {
 
   std::string file_;
   const std::string* text_ = nullptr;  // load_scenario_text: the file's contents
+  const GeoRef* geo_ = nullptr;        // set once geo: is loaded
   int dim_ = 2;
   Dims dims_{};
   CellIn start_;
