@@ -20,7 +20,8 @@ struct Command {
 const Command kCommands[] = {
     {"plan", "plan and execute a scenario file (auvplan plan --help)", auvplan::cli::plan_command},
     {"plot", "draw a scenario's map, current and paths (PNG/SVG)", auvplan::cli::plot_command},
-    {"export", "write the grid and paths as legacy VTK for ParaView", auvplan::cli::export_command},
+    {"export", "write the grid and paths (VTK, JSON) or a mission (QGC, WPL, MOOS, GeoJSON)",
+     auvplan::cli::export_command},
     {"current", "import an ocean-current field (current import --help)",
      auvplan::cli::current_command},
     {"movingai", "check the planner on a Moving AI .map/.scen set", auvplan::cli::movingai_command},

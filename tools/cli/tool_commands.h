@@ -12,7 +12,7 @@ namespace auvplan::cli {
 
 /// `auvplan plot SCENARIO -o out.png|out.svg [--size WxH] [--dpi N]`.
 int plot_command(const std::vector<std::string>& args);
-/// `auvplan export SCENARIO (--vtk out.vtk | --json-map out.json)`.
+/// `auvplan export SCENARIO (--vtk out.vtk | --json-map out.json | --mission FILE ...)`.
 int export_command(const std::vector<std::string>& args);
 /// `auvplan current import FILE.nc ... -o field.txt`.
 int current_command(const std::vector<std::string>& args);
