@@ -273,37 +273,57 @@ std::vector<BadCase> bad_cases() {
        "none.yaml: (file): cannot open"},
       {"rosmap_3d", k3d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
        "ROS maps are 2D but the grid is 3D"},
-      {"rosmap_thresholds", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+      {"rosmap_thresholds",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "m.yaml: free_thresh: 0.7 > occupied_thresh 0.65",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.7\nnegate: 0\n"}}},
-      {"rosmap_raw_mode", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.7\nnegate: 0\n"}}},
+      {"rosmap_raw_mode",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "m.yaml: mode: \"raw\" is not supported",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\nmode: raw\n"}}},
-      {"rosmap_unknown_key", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\nmode: raw\n"}}},
+      {"rosmap_unknown_key",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "m.yaml: scale: unknown key",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\nscale: 2\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\n"}}},
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\nscale: 2\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\n"}}},
       {"rosmap_resolution_vs_geo",
        k2d + "obstacles: [{rosmap: m.yaml}]\ngeo: {origin: [43.7, 7.4], cell_size: 10}\n",
-       "obstacles[0].rosmap", "m.yaml: resolution: 0.05 m differs from geo.cell_size 10 m",
-       {{"m.yaml", "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\n"}}},
-      {"rosmap_image_size", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+       "obstacles[0].rosmap",
+       "m.yaml: resolution: 0.05 m differs from geo.cell_size 10 m",
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\n"}}},
+      {"rosmap_image_size",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "m.yaml: image: m.pgm is 2 x 1 pixels but grid.size is 15 x 15",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\n"},
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\n"},
         {"m.pgm", "P2\n2 1\n255\n0 255\n"}}},
-      {"rosmap_not_pgm", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+      {"rosmap_not_pgm",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "m.yaml: image: m.pgm: not a PGM image",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\n"},
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\n"},
         {"m.pgm", "GIF89a"}}},
-      {"rosmap_pixel_over_maxval", k2d + "obstacles: [{rosmap: m.yaml}]\n", "obstacles[0].rosmap",
+      {"rosmap_pixel_over_maxval",
+       k2d + "obstacles: [{rosmap: m.yaml}]\n",
+       "obstacles[0].rosmap",
        "a pixel exceeds maxval 100",
-       {{"m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
-                   "free_thresh: 0.2\n"},
+       {{"m.yaml",
+         "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"
+         "free_thresh: 0.2\n"},
         {"m.pgm", "P2\n2 1\n100\n0 255\n"}}},
       {"rosmap_unknown_policy", k2d + "obstacles: [{rosmap: {file: m.yaml, unknown: maybe}}]\n",
        "obstacles[0].rosmap.unknown", "unknown policy \"maybe\" (expected obstacle or free)"},

@@ -202,11 +202,12 @@ TEST(CurrentImport, ProjectionChangeIsBounded) {
   const int w = 17;
   const int h = 13;
   const double cell = 500.0;
-  const fs::path grid = scenario("gbound.yaml", "grid: {size: [17, 13]}\nstart: [0, 0]\ngoal: [16, 12]\n");
+  const fs::path grid =
+      scenario("gbound.yaml", "grid: {size: [17, 13]}\nstart: [0, 0]\ngoal: [16, 12]\n");
   const fs::path out = dir() / "abound.txt";
-  const Outcome o = run_cli({"current", "import", nc.string(), "--grid", grid.string(), "--origin",
-                             "10,20", "--cell-size", "500", "--time", "0", "--depth-range", "0:10",
-                             "-o", out.string()});
+  const Outcome o =
+      run_cli({"current", "import", nc.string(), "--grid", grid.string(), "--origin", "10,20",
+               "--cell-size", "500", "--time", "0", "--depth-range", "0:10", "-o", out.string()});
   ASSERT_EQ(o.code, 0) << o.err;
   const Field f = read_field(out);
   ASSERT_EQ(f.u.size(), static_cast<std::size_t>(w * h));
@@ -229,11 +230,11 @@ TEST(CurrentImport, ProjectionChangeIsBounded) {
       worst_move = std::max(worst_move, moved);
       if (d > 0.0) worst_ratio = std::max(worst_ratio, moved / bound);
       const std::size_t i = static_cast<std::size_t>(x + w * y);
-      const double old_u =
-          (1000 + 100 * std::max(0.0, (old_lat - 10.0) / kLatStep) + 10 * (old_lon - 20.0) / kLatStep +
-           0.5) *
-          0.0005;
-      const double value_bound = du_dlat * std::fabs(lat - old_lat) + du_dlon * std::fabs(lon - old_lon);
+      const double old_u = (1000 + 100 * std::max(0.0, (old_lat - 10.0) / kLatStep) +
+                            10 * (old_lon - 20.0) / kLatStep + 0.5) *
+                           0.0005;
+      const double value_bound =
+          du_dlat * std::fabs(lat - old_lat) + du_dlon * std::fabs(lon - old_lon);
       EXPECT_LE(std::fabs(f.u[i] - old_u), value_bound + 2e-5) << x << "," << y;
     }
   }
@@ -251,7 +252,8 @@ TEST(CurrentImport, FillValuesAreUnknownZero) {
   const fs::path grid = scenario("gb.yaml", "grid: {size: [7, 6]}\nstart: [0, 0]\ngoal: [6, 5]\n");
   const fs::path out = dir() / "b.txt";
   const double f = GeographicLib::Constants::WGS84_f();
-  const double cell = GeographicLib::Constants::WGS84_a() * (1.0 - f * (2.0 - f)) * kPi / 180.0 * 0.01;
+  const double cell =
+      GeographicLib::Constants::WGS84_a() * (1.0 - f * (2.0 - f)) * kPi / 180.0 * 0.01;
   std::ostringstream cs;
   cs.precision(12);
   cs << cell;

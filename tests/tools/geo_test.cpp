@@ -45,8 +45,7 @@ Worst sweep(const GeoRef& ref, std::int32_t w, std::int32_t h) {
         double e = 0.0;
         double n = 0.0;
         frame.to_local(p.lat, p.lon, e, n);
-        out.plane =
-            std::max(out.plane, std::hypot(e - x * ref.cell_size, n - y * ref.cell_size));
+        out.plane = std::max(out.plane, std::hypot(e - x * ref.cell_size, n - y * ref.cell_size));
       }
     }
   }

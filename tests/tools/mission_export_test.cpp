@@ -102,8 +102,8 @@ Outcome export_mission(const fs::path& scenario, const fs::path& out,
 }
 
 // QGC .plan: the fields QGroundControl reads, then the coordinates.
-void check_qgc(const fs::path& file, const Geo& g, const std::vector<CellPt>& want,
-               double speed, double radius) {
+void check_qgc(const fs::path& file, const Geo& g, const std::vector<CellPt>& want, double speed,
+               double radius) {
   const json p = json::parse(read_text(file));
   EXPECT_EQ(p["fileType"], "Plan");
   EXPECT_EQ(p["version"], 1);
@@ -188,8 +188,8 @@ std::string moos_value(const std::string& text, const std::string& key) {
 }
 
 // MOOS-IvP: points = x,y:x,y in local metres, lead and capture_radius set.
-void check_moos(const fs::path& file, const Geo& g, const std::vector<CellPt>& want,
-                double lead, double radius) {
+void check_moos(const fs::path& file, const Geo& g, const std::vector<CellPt>& want, double lead,
+                double radius) {
   const std::string t = read_text(file);
   EXPECT_NE(t.find("Behavior = BHV_Waypoint"), std::string::npos) << t;
   EXPECT_DOUBLE_EQ(std::stod(moos_value(t, "lead")), lead);
@@ -353,7 +353,8 @@ TEST(MissionExport, ExecutedPathWithReplansIsStitchedFromThePlans) {
   for (std::size_t i = 1; i < pts.size(); ++i) {
     bool ok = adjacent(pts[i - 1], pts[i]);
     for (const std::vector<CellPt>& w : plans) {
-      for (std::size_t j = 1; j < w.size() && !ok; ++j) ok = w[j - 1] == pts[i - 1] && w[j] == pts[i];
+      for (std::size_t j = 1; j < w.size() && !ok; ++j)
+        ok = w[j - 1] == pts[i - 1] && w[j] == pts[i];
     }
     EXPECT_TRUE(ok) << show(pts[i - 1]) << " -> " << show(pts[i]);
   }

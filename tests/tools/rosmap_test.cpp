@@ -45,8 +45,8 @@ std::string pgm(const Image& im, bool binary) {
 bool expected_blocked(const Image& im, int x, int y, double occ, double fr, bool negate,
                       bool unknown_blocked) {
   const int v = im.v[static_cast<std::size_t>((im.h - 1 - y) * im.w + x)];
-  const double p = negate ? static_cast<double>(v) / im.maxval
-                          : static_cast<double>(im.maxval - v) / im.maxval;
+  const double p =
+      negate ? static_cast<double>(v) / im.maxval : static_cast<double>(im.maxval - v) / im.maxval;
   if (p > occ) return true;
   if (p < fr) return false;
   return unknown_blocked;
@@ -75,10 +75,10 @@ TEST(RosMap, RandomImagesMatchTheMapServerRule) {
     im.v[static_cast<std::size_t>(im.w - 1)] = free_value;
     const std::string name = "m" + std::to_string(trial);
     write_text(dir / (name + ".pgm"), pgm(im, binary));
-    write_text(dir / (name + ".yaml"),
-               "image: " + name + ".pgm\nresolution: 0.5\norigin: [-3.0, 2.5, 0.0]\n"
-               "occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: " +
-                   std::string(negate ? "1" : "0") + "\nmode: trinary\n");
+    write_text(dir / (name + ".yaml"), "image: " + name +
+                                           ".pgm\nresolution: 0.5\norigin: [-3.0, 2.5, 0.0]\n"
+                                           "occupied_thresh: 0.65\nfree_thresh: 0.196\nnegate: " +
+                                           std::string(negate ? "1" : "0") + "\nmode: trinary\n");
     const std::string text =
         "grid: {size: [" + std::to_string(im.w) + ", " + std::to_string(im.h) +
         "]}\nstart: [0, 0]\ngoal: [" + std::to_string(im.w - 1) + ", " + std::to_string(im.h - 1) +
@@ -113,7 +113,8 @@ TEST(RosMap, PlansAroundTheMapWithGeo) {
   im.w = 12;
   im.h = 8;
   im.v.assign(96, 254);
-  for (int r = 0; r < 6; ++r) im.v[static_cast<std::size_t>(r * 12 + 6)] = 0;  // wall, open at y 0-1
+  for (int r = 0; r < 6; ++r)
+    im.v[static_cast<std::size_t>(r * 12 + 6)] = 0;  // wall, open at y 0-1
   write_text(dir / "w.pgm", pgm(im, true));
   write_text(dir / "w.yaml",
              "image: w.pgm\nresolution: 2.0\norigin: [0, 0, 0]\noccupied_thresh: 0.65\n"

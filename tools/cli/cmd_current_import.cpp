@@ -355,19 +355,19 @@ nlohmann::ordered_json import(const Options& o) {
     const bool same_origin = !o.have_origin || (o.lat0 == geo.lat0 && o.lon0 == geo.lon0);
     const bool same_cell = o.cell <= 0.0 || o.cell == geo.cell_size;
     if (!same_origin || !same_cell) {
-      throw ImportError(o.grid + ": geo: " +
-                        std::string(!same_origin ? "--origin" : "--cell-size") +
+      throw ImportError(o.grid +
+                        ": geo: " + std::string(!same_origin ? "--origin" : "--cell-size") +
                         " differs from the scenario's georeference (drop the option or edit geo:)");
     }
   } else {
     if (!o.have_origin || o.cell <= 0.0)
-      throw ImportError(o.grid + ": geo: missing: give --origin and --cell-size, or geo: in the "
-                                 "grid scenario");
+      throw ImportError(o.grid +
+                        ": geo: missing: give --origin and --cell-size, or geo: in the "
+                        "grid scenario");
     geo.lat0 = o.lat0;
     geo.lon0 = o.lon0;
     geo.cell_size = o.cell;
-    const double reach =
-        std::hypot((s.dims.width - 1) * o.cell, (s.dims.height - 1) * o.cell);
+    const double reach = std::hypot((s.dims.width - 1) * o.cell, (s.dims.height - 1) * o.cell);
     if (reach > kMaxGeoExtent) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
@@ -513,8 +513,7 @@ nlohmann::ordered_json import(const Options& o) {
     if (!has_z) {
       samples.push_back(Bracket{});
     } else if (s.dim == 3) {
-      const double d =
-          layers == 1 ? depth_a : depth_a + (depth_b - depth_a) * z / (layers - 1);
+      const double d = layers == 1 ? depth_a : depth_a + (depth_b - depth_a) * z / (layers - 1);
       Bracket b;
       (void)bracket(zd->coord, d, b);
       samples.push_back(b);
@@ -564,8 +563,8 @@ nlohmann::ordered_json import(const Options& o) {
         if (!bracket(yd.coord, lat, by, kEdgeSlack)) {
           char buf[200];
           std::snprintf(buf, sizeof buf,
-                        "grid cell [%d, %d] (latitude %.5f) is outside the data's latitudes", x,
-                        y, lat);
+                        "grid cell [%d, %d] (latitude %.5f) is outside the data's latitudes", x, y,
+                        lat);
           nc.fail(buf);
         }
         if (lon360 && lon < 0.0) lon += 360.0;

@@ -108,7 +108,7 @@ int export_command(const std::vector<std::string>& args) {
       }
       if (!ok) {
         std::cerr << "auvplan export: bad value for " << a << ": '" << v << "' ("
-                  << (a == "--format"  ? "expected qgc-plan, wpl, moos or geojson"
+                  << (a == "--format" ? "expected qgc-plan, wpl, moos or geojson"
                       : a == "--plan" ? "expected executed or initial"
                                       : "expected a positive number of metres")
                   << ")\n";
@@ -130,8 +130,8 @@ int export_command(const std::vector<std::string>& args) {
     std::cerr << "auvplan export: need SCENARIO and --vtk, --json-map or --mission\n" << kHelp;
     return kExitUsage;
   }
-  const bool mission_only = !format_name.empty() || initial || cells || mo.lead > 0.0 ||
-                            mo.capture_radius > 0.0;
+  const bool mission_only =
+      !format_name.empty() || initial || cells || mo.lead > 0.0 || mo.capture_radius > 0.0;
   if (mission.empty() && mission_only) {
     std::cerr << "auvplan export: --format, --plan, --cells, --capture-radius and --lead go with "
                  "--mission\n";
@@ -153,8 +153,10 @@ int export_command(const std::vector<std::string>& args) {
     const std::string why = output_file_problem(*o);
     if (!why.empty()) {
       std::cerr << "auvplan export: "
-                << (o == &vtk ? "--vtk " : o == &json_map ? "--json-map " : "--mission ") << *o
-                << ": " << why << "\n";
+                << (o == &vtk        ? "--vtk "
+                    : o == &json_map ? "--json-map "
+                                     : "--mission ")
+                << *o << ": " << why << "\n";
       return 3;
     }
   }

@@ -1,8 +1,8 @@
 #include "mission_export.h"
 
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -272,12 +272,14 @@ std::string geojson(const Scenario& s, const RunResult& r, const Mission& m) {
     const MissionPoint& p = m.points[i];
     ojson cell = ojson::array({p.cell.x, p.cell.y});
     if (s.dim == 3) cell.push_back(p.cell.z);
-    features.push_back(
-        {{"type", "Feature"},
-         {"geometry", {{"type", "Point"}, {"coordinates", line[i]}}},
-         {"properties",
-          {{"index", i}, {"cell", cell}, {"depth", p.geo.depth}, {"east", p.east},
-           {"north", p.north}}}});
+    features.push_back({{"type", "Feature"},
+                        {"geometry", {{"type", "Point"}, {"coordinates", line[i]}}},
+                        {"properties",
+                         {{"index", i},
+                          {"cell", cell},
+                          {"depth", p.geo.depth},
+                          {"east", p.east},
+                          {"north", p.north}}}});
   }
   return json_text(ojson{{"type", "FeatureCollection"}, {"features", features}}) + "\n";
 }

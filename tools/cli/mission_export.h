@@ -31,9 +31,9 @@ struct MissionPoint {
 
 /// What the mission follows, and why.
 struct Mission {
-  bool executed = true;      ///< the executed path (else the initial plan)
-  bool waypoints = true;     ///< line-of-sight waypoints (else every cell)
-  std::string source_note;   ///< why cells were used, "" when waypoints
+  bool executed = true;     ///< the executed path (else the initial plan)
+  bool waypoints = true;    ///< line-of-sight waypoints (else every cell)
+  std::string source_note;  ///< why cells were used, "" when waypoints
   std::vector<MissionPoint> points;
 };
 

@@ -475,9 +475,8 @@ class Loader {
       keys(n, field, {"box", "cell"});
     }
     if (n.size() != 1) {
-      fail(field,
-           allow_map ? "give exactly one of box, cell, movingai, rosmap"
-                     : "give exactly one of box, cell");
+      fail(field, allow_map ? "give exactly one of box, cell, movingai, rosmap"
+                            : "give exactly one of box, cell");
     }
     if (n["box"]) {
       out.push_back(box(n["box"], field + ".box"));
@@ -535,8 +534,10 @@ class Loader {
       const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : "";
       bool ok = false;
       for (const char* name : kKeys) ok = ok || k == name;
-      if (!ok) bad(k.empty() ? "(top level)" : k, "unknown key (expected image, resolution, origin, "
-                                                  "occupied_thresh, free_thresh, negate, mode)");
+      if (!ok)
+        bad(k.empty() ? "(top level)" : k,
+            "unknown key (expected image, resolution, origin, "
+            "occupied_thresh, free_thresh, negate, mode)");
     }
     auto num_key = [&](const char* key, double lo, double hi) {
       if (!present(m[key])) bad(key, "missing (required)");
@@ -553,8 +554,7 @@ class Loader {
     if (!(resolution > 0.0)) bad("resolution", "0 is not positive");
     const double occupied = num_key("occupied_thresh", 0.0, 1.0);
     const double free_t = num_key("free_thresh", 0.0, 1.0);
-    if (free_t > occupied)
-      bad("free_thresh", num(free_t) + " > occupied_thresh " + num(occupied));
+    if (free_t > occupied) bad("free_thresh", num(free_t) + " > occupied_thresh " + num(occupied));
     bool negate = false;
     if (present(m["negate"])) {
       const YAML::Node k = m["negate"];
@@ -575,8 +575,8 @@ class Loader {
       if (!o.IsSequence() || o.size() != 3) bad("origin", "expected [x, y, yaw]");
     }
     if (geo_ != nullptr && std::fabs(resolution - geo_->cell_size) > 1e-9 * geo_->cell_size) {
-      bad("resolution", num(resolution) + " m differs from geo.cell_size " +
-                            num(geo_->cell_size) + " m: the map's pixels must be the grid's cells");
+      bad("resolution", num(resolution) + " m differs from geo.cell_size " + num(geo_->cell_size) +
+                            " m: the map's pixels must be the grid's cells");
     }
     std::filesystem::path img(m["image"].Scalar());
     if (img.is_relative()) img = p.parent_path() / img;
@@ -596,8 +596,8 @@ class Loader {
       for (std::int32_t x = 0; x <= static_cast<std::int32_t>(w); ++x) {
         bool blocked = false;
         if (x < w) {
-          const double v =
-              static_cast<double>(pix[static_cast<std::size_t>(r * w + x)]) / static_cast<double>(maxval);
+          const double v = static_cast<double>(pix[static_cast<std::size_t>(r * w + x)]) /
+                           static_cast<double>(maxval);
           const double occ = negate ? v : 1.0 - v;
           blocked = occ > occupied || (occ >= free_t && unknown_blocked);
         }
@@ -648,7 +648,8 @@ class Loader {
     i = 2;
     if (!integer(w) || !integer(h) || !integer(maxval)) return "bad PGM header";
     if (w < 1 || h < 1 || w > 0x7FFFFFF0 / h) return "bad PGM size";
-    if (maxval < 1 || maxval > 65535) return "maxval " + std::to_string(maxval) + " outside 1..65535";
+    if (maxval < 1 || maxval > 65535)
+      return "maxval " + std::to_string(maxval) + " outside 1..65535";
     const auto count = static_cast<std::size_t>(w * h);
     pix.assign(count, 0);
     if (binary) {
@@ -656,7 +657,8 @@ class Loader {
       const std::size_t bytes = maxval > 255 ? 2 : 1;
       if (t.size() < i + count * bytes)
         return "truncated: " + std::to_string(count) + " pixels need " +
-               std::to_string(count * bytes) + " bytes, " + std::to_string(t.size() - std::min(i, t.size())) + " present";
+               std::to_string(count * bytes) + " bytes, " +
+               std::to_string(t.size() - std::min(i, t.size())) + " present";
       for (std::size_t k = 0; k < count; ++k) {
         const auto b0 = static_cast<unsigned char>(t[i + k * bytes]);
         pix[k] = bytes == 1 ? b0
