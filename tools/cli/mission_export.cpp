@@ -124,7 +124,7 @@ std::string num_text(double v) {
   // the fewest decimals that read back the same, no exponent (MOOS and
   // comments); beyond 17 decimals the nearest such text
   for (int decimals = 0; decimals <= 17; ++decimals) {
-    const std::string t = fixed(v, decimals);
+    std::string t = fixed(v, decimals);
     if (std::strtod(t.c_str(), nullptr) == v) return t;
   }
   return fixed(v, 17);
