@@ -191,6 +191,64 @@ TEST(CurrentImport, Trilinear3dLayers) {
   }
 }
 
+// With geo: in the grid scenario the frame (and, in 3D, the layer depths)
+// come from it: the same field as with the options; options that disagree
+// with it, or no frame at all, are refused.
+TEST(CurrentImport, FrameFromTheScenarioGeo) {
+  if (!have_ncgen()) GTEST_SKIP() << "SKIPPED: ncgen (netcdf-bin) not installed";
+  const fs::path nc = make_nc("ageo", cdl_a());
+  const fs::path plain =
+      scenario("g3plain.yaml", "grid: {size: [3, 2, 5]}\nstart: [0, 0, 0]\ngoal: [2, 1, 4]\n");
+  const fs::path geo = scenario("g3geo.yaml",
+                                "grid: {size: [3, 2, 5]}\nstart: [0, 0, 0]\ngoal: [2, 1, 4]\n"
+                                "geo: {origin: [10, 20], cell_size: 1500, depth_step: 5}\n");
+  const fs::path by_options = dir() / "ageo_options.txt";
+  const fs::path by_geo = dir() / "ageo_geo.txt";
+  Outcome o = run_cli({"current", "import", nc.string(), "--grid", plain.string(), "--origin",
+                       "10,20", "--cell-size", "1500", "--time", "0", "--depth-range", "0:20", "-o",
+                       by_options.string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  o = run_cli({"current", "import", nc.string(), "--grid", geo.string(), "--time", "0", "-o",
+               by_geo.string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const Field a = read_field(by_options);
+  const Field b = read_field(by_geo);
+  ASSERT_EQ(a.u.size(), 30U);
+  EXPECT_EQ(a.u, b.u);
+  EXPECT_EQ(a.v, b.v);
+  // agreeing options are accepted, disagreeing ones refused
+  o = run_cli({"current", "import", nc.string(), "--grid", geo.string(), "--origin", "10,20",
+               "--cell-size", "1500", "--depth-range", "0:20", "--time", "0", "-o",
+               by_geo.string()});
+  EXPECT_EQ(o.code, 0) << o.err;
+  struct Case {
+    std::vector<std::string> opts;
+    std::string grid;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      {{"--origin", "10,20.01"}, geo.string(), "g3geo.yaml: geo: --origin differs"},
+      {{"--cell-size", "1000"}, geo.string(), "g3geo.yaml: geo: --cell-size differs"},
+      {{"--depth-range", "0:30"},
+       geo.string(),
+       "g3geo.yaml: geo: --depth-range 0:30 differs from the layers' depths 0:20"},
+      {{"--depth-range", "0:20"}, plain.string(), "g3plain.yaml: geo: missing: give --origin"},
+      {{"--origin", "10,20", "--cell-size", "250000", "--depth-range", "0:20"},
+       plain.string(),
+       "--cell-size: the grid reaches 559.017 km"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"current", "import", nc.string(),
+                                     "--grid",  c.grid,   "--time",
+                                     "0",       "-o",     (dir() / "never.txt").string()};
+    args.insert(args.end(), c.opts.begin(), c.opts.end());
+    const Outcome r = run_cli(args);
+    EXPECT_EQ(r.code, 3) << c.message << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir() / "never.txt"));
+}
+
 // The change from the flat-earth projection (mean radius, before the
 // tangent plane) is the projection error only: cell positions move by at
 // most B(d) = 0.006 d + d^2 (1 + |tan lat0|) / R metres at distance d from

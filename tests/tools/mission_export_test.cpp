@@ -227,8 +227,7 @@ std::vector<CellPt> check_geojson(const fs::path& file, const Geo& g) {
              "assert [p['geometry']['coordinates'] for p in points] == coords\n"
              "assert [p['properties']['index'] for p in points] == list(range(len(coords)))\n"
              "assert len(lines[0]['properties']['depths']) == len(coords)\n"
-             "assert lines[0]['properties']['length_m'] > 0\n"
-             "print('ok', len(coords))\n");
+             "assert lines[0]['properties']['length_m'] > 0\n");
   const std::string cmd = "python3 " + quote(py.string()) + " " + quote(file.string());
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   const json d = json::parse(read_text(file));
@@ -287,6 +286,13 @@ TEST(MissionExport, EveryFormatReadBackAtTheWaypoints2d) {
   const fs::path cells = dir() / "m2_cells.geojson";
   ASSERT_EQ(export_mission(sc, cells, {"--cells"}).code, 0);
   EXPECT_EQ(check_geojson(cells, k2d), cells_of(r["executed"]["path"]));
+  // the LineString's length is the waypoint path's L in metres
+  const json g = json::parse(read_text(dir() / "m2.geojson"));
+  const json& props = g["features"][0]["properties"];
+  EXPECT_NEAR(props["length_m"].get<double>(),
+              r["initial"]["waypoint_metrics"]["L"].get<double>() * k2d.cell, 1e-6);
+  EXPECT_EQ(props["waypoint_metrics"], r["initial"]["waypoint_metrics"]);
+  EXPECT_EQ(props["metrics"], r["executed"]["metrics"]);
 }
 
 TEST(MissionExport, EveryFormatReadBackAtTheWaypoints3d) {

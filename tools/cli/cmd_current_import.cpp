@@ -352,8 +352,9 @@ nlohmann::ordered_json import(const Options& o) {
   GeoRef geo;
   if (s.has_geo) {
     geo = s.geo;
-    const bool same_origin = !o.have_origin || (o.lat0 == geo.lat0 && o.lon0 == geo.lon0);
-    const bool same_cell = o.cell <= 0.0 || o.cell == geo.cell_size;
+    const bool same_origin = !o.have_origin || (std::fabs(o.lat0 - geo.lat0) <= 1e-12 &&
+                                                std::fabs(o.lon0 - geo.lon0) <= 1e-12);
+    const bool same_cell = o.cell <= 0.0 || std::fabs(o.cell - geo.cell_size) <= 1e-12 * o.cell;
     if (!same_origin || !same_cell) {
       throw ImportError(o.grid +
                         ": geo: " + std::string(!same_origin ? "--origin" : "--cell-size") +

@@ -262,8 +262,11 @@ std::string geojson(const Scenario& s, const RunResult& r, const Mission& m) {
     props["length_m"] = length;
     props["cell_size"] = s.geo.cell_size;
     props["metrics"] = plan.contains("metrics") ? plan["metrics"] : ojson(nullptr);
-    if (!m.executed && m.waypoints && plan.contains("waypoint_metrics"))
-      props["waypoint_metrics"] = plan["waypoint_metrics"];
+    // flown along these waypoints: the initial plan's, which the executed
+    // path is when nothing replanned
+    const bool one_plan = !m.executed || r.replans.empty();
+    if (m.waypoints && one_plan && run["initial"].contains("waypoint_metrics"))
+      props["waypoint_metrics"] = run["initial"]["waypoint_metrics"];
     features.push_back({{"type", "Feature"},
                         {"geometry", {{"type", "LineString"}, {"coordinates", line}}},
                         {"properties", props}});
