@@ -22,6 +22,8 @@
 #include "nc_fixtures.h"
 
 namespace auvplan::cli::test {
+namespace current_import_test {  // this file's helpers: one unit with the folder's other tests in
+                                 // unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -698,4 +700,5 @@ TEST(CurrentImportHostile, LimitOptionsAreChecked) {
 }
 
 }  // namespace
+}  // namespace current_import_test
 }  // namespace auvplan::cli::test

@@ -17,6 +17,7 @@
 #include "scenario.h"
 
 namespace auvplan::cli::test {
+namespace geo_test {  // this file's helpers apart in unity builds
 namespace {
 
 struct Worst {
@@ -152,4 +153,5 @@ TEST(Geo, LoaderKeepsGeoAndScenariosWithoutItStayInCells) {
 }
 
 }  // namespace
+}  // namespace geo_test
 }  // namespace auvplan::cli::test

@@ -18,6 +18,7 @@
 #include "geo_reference.h"
 
 namespace auvplan::cli::test {
+namespace mission_export_test {  // this file's helpers apart in unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -415,4 +416,5 @@ TEST(MissionExport, BadUseIsRefused) {
 }
 
 }  // namespace
+}  // namespace mission_export_test
 }  // namespace auvplan::cli::test

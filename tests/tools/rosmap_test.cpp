@@ -17,6 +17,7 @@
 #include "scenario.h"
 
 namespace auvplan::cli::test {
+namespace rosmap_test {  // this file's helpers apart in unity builds
 namespace {
 
 namespace fs = std::filesystem;
@@ -136,4 +137,5 @@ TEST(RosMap, PlansAroundTheMapWithGeo) {
 }
 
 }  // namespace
+}  // namespace rosmap_test
 }  // namespace auvplan::cli::test

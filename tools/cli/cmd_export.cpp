@@ -22,7 +22,7 @@
 namespace auvplan::cli {
 namespace {
 
-const char* const kHelp =
+const char* const kExportHelp =
     "usage: auvplan export SCENARIO [--vtk OUT.vtk] [--json-map OUT.json]\n"
     "                      [--mission FILE [--format F] [--plan executed|initial]\n"
     "                       [--cells] [--capture-radius M] [--lead M]]\n"
@@ -72,7 +72,7 @@ int export_command(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "-h" || a == "--help") {
-      std::cout << kHelp;
+      std::cout << kExportHelp;
       return 0;
     }
     if (a == "--vtk" || a == "--json-map" || a == "--mission") {
@@ -117,7 +117,7 @@ int export_command(const std::vector<std::string>& args) {
     } else if (a == "--cells") {
       cells = true;
     } else if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan export: unknown option " << a << "\n" << kHelp;
+      std::cerr << "auvplan export: unknown option " << a << "\n" << kExportHelp;
       return kExitUsage;
     } else if (file.empty()) {
       file = a;
@@ -127,7 +127,8 @@ int export_command(const std::vector<std::string>& args) {
     }
   }
   if (file.empty() || (vtk.empty() && json_map.empty() && mission.empty())) {
-    std::cerr << "auvplan export: need SCENARIO and --vtk, --json-map or --mission\n" << kHelp;
+    std::cerr << "auvplan export: need SCENARIO and --vtk, --json-map or --mission\n"
+              << kExportHelp;
     return kExitUsage;
   }
   const bool mission_only =

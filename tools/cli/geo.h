@@ -1,4 +1,4 @@
-// A scenario's georeference (DESIGN section 10, docs/geo.md): `geo: {origin:
+// A scenario's georeference (docs/geo.md): `geo: {origin:
 // [lat, lon], cell_size: M, depth_step: M, z0_depth: M}`. The centre of cell
 // (0, 0, 0) is at the origin; x east, y north in the WGS84 tangent plane at
 // the origin (GeographicLib::LocalCartesian), z down with depth = z0_depth +

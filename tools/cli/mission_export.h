@@ -1,4 +1,4 @@
-// Mission export (DESIGN section 10, docs/geo.md): a run's waypoints in a
+// Mission export (docs/geo.md): a run's waypoints in a
 // georeferenced scenario as a file an autopilot or a map loads -
 // QGroundControl `.plan` (ArduSub), MAVLink `QGC WPL 110`, a MOOS-IvP
 // BHV_Waypoint block, GeoJSON. Host-only.

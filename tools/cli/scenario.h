@@ -107,7 +107,7 @@ struct Scenario {
   std::vector<Event> events;  ///< file order
   SensorSpec sensor{};
   WaypointSpec waypoints{};
-  bool has_geo = false;  ///< `geo:` given (DESIGN section 10, geo.h)
+  bool has_geo = false;  ///< `geo:` given (geo.h, docs/geo.md)
   GeoRef geo{};
 };
 
