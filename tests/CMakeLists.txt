@@ -15,7 +15,7 @@ include(AuvplanTestSuites)  # auvplan_gtest_filter, auvplan_gtest_add
 
 add_subdirectory(support)  # test libraries used by the folders below
 
-foreach(sub core node port_linux vcan tools firmware paper install bench fuzz reliability)
+foreach(sub core node port_linux vcan tools sim firmware paper install bench fuzz reliability)
   if((sub STREQUAL "tools" OR sub STREQUAL "firmware") AND NOT AUVPLAN_BUILD_TOOLS)
     continue()  # tests of host programs need the programs
   endif()

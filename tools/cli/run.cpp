@@ -15,6 +15,7 @@
 #include "auvplan/core/grid_planner.h"
 #include "auvplan/core/status.h"
 #include "auvplan/core/waypoints.h"
+#include "sonar.h"
 
 namespace auvplan::cli {
 
@@ -296,38 +297,21 @@ class Runner {
   // plus its neighbours (always: contact), takes its true state. Returns the
   // number of cells whose state changed for the planner, or -1 on failure.
   std::int64_t sense(RunResult& r, const Cell& v, int heading) {
-    const double range = s_.sensor.range;
-    const auto ri = static_cast<std::int32_t>(std::floor(range));
-    const std::int32_t rz = kDim == 2 ? 0 : std::max(ri, 1);
-    const std::int32_t rr = std::max(ri, 1);
-    const bool all_round = heading == Planner::kNoHeading || s_.sensor.fov >= 360.0;
-    const double cos_half = std::cos(s_.sensor.fov * 0.5 * kPi / 180.0);
     Vec3 dir = Vec3::Zero();
-    if (!all_round) {
+    if (heading != Planner::kNoHeading) {
       const auto m = M::move(heading);
-      dir = Vec3(m.dx, m.dy, m.dz) / m.length;
+      dir = Vec3(m.dx, m.dy, m.dz);
     }
     std::int64_t learned = 0;
-    for (std::int32_t dz = -rz; dz <= rz; ++dz) {
-      for (std::int32_t dy = -rr; dy <= rr; ++dy) {
-        for (std::int32_t dx = -rr; dx <= rr; ++dx) {
-          const Cell q{v.x + dx, v.y + dy, v.z + dz};
-          if (!planner_->grid().in_bounds(q)) continue;
-          const std::size_t li = local(q);
-          if (truth_[li] == known_[li]) continue;  // nothing to learn here
-          const bool contact = std::abs(dx) <= 1 && std::abs(dy) <= 1 && std::abs(dz) <= 1;
-          if (!contact) {
-            const double d2 = static_cast<double>(dx * dx + dy * dy + dz * dz);
-            if (d2 > range * range) continue;
-            if (!all_round && Vec3(dx, dy, dz).dot(dir) < cos_half * std::sqrt(d2)) continue;
-            if (!line_of_sight(v, q)) continue;
-          }
-          known_[li] = truth_[li];
+    sonar_scan(
+        planner_->grid().dims(), kDim, s_.sensor, v, dir,
+        [&](const Cell& q) { return truth_[local(q)] != known_[local(q)]; },  // something to learn
+        [&](const Cell& q) { return truth_[local(q)] != 0U; },
+        [&](const Cell& q) {
+          known_[local(q)] = truth_[local(q)];
           changes_.push_back(q);
           ++learned;
-        }
-      }
-    }
+        });
     // tell both planners, each timed (part of their planning work)
     for (int k = 0; k < 2; ++k) {
       Planner* p = k == 0 ? planner_ : baseline_;
@@ -339,14 +323,6 @@ class Runner {
     }
     changes_.clear();
     return learned;
-  }
-
-  // No blocked cell (of the truth) crossed strictly between a and b.
-  bool line_of_sight(const Cell& a, const Cell& b) const {
-    return waypoint_detail::walk(
-        a, b,
-        [&](const Cell& c, double, double) { return c == a || c == b || truth_[local(c)] == 0U; },
-        [](const Cell&) { return true; });
   }
 
   PlanRecord record(std::vector<std::uint32_t>& route, int incoming) {

@@ -166,7 +166,12 @@ int run(const cli::Scenario& s, const Options& o) {
     std::fprintf(stderr, "auvplan-node: planner init (%zu bytes): %s\n", bytes, status_name(st));
     return kExitPlanner;
   }
-  for (const cli::Box& b : s.obstacles) (void)planner->set_box(b.lo, b.hi, true);
+  // A sensor mission with `prior: none` starts on an empty map: the
+  // obstacles are the truth that ObstacleReports reveal (DESIGN section 9).
+  const bool prior = !s.sensor.enabled || s.sensor.prior_static;
+  if (prior) {
+    for (const cli::Box& b : s.obstacles) (void)planner->set_box(b.lo, b.hi, true);
+  }
   if (s.current.per_cell()) {
     for (std::int32_t z = 0; z < s.dims.depth; ++z) {
       for (std::int32_t y = 0; y < s.dims.height; ++y) {
