@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <memory>
 #include <string>
@@ -140,6 +141,20 @@ TEST(SimMission, RandomUnknownMapsArrive) {
     const sim::SimSummary m = three ? run_mission<3>(s, 600.0) : run_mission<2>(s, 600.0);
     EXPECT_TRUE(m.arrived) << m.failure;
   }
+}
+
+// Manual: AUVPLAN_SIM_SCENARIO=FILE runs that mission in process (docs/sim.md).
+TEST(SimMission, ScenarioFromEnvironment) {
+  const char* file = std::getenv("AUVPLAN_SIM_SCENARIO");
+  if (file == nullptr) GTEST_SKIP() << "AUVPLAN_SIM_SCENARIO not set";
+  const cli::Scenario s = cli::load_scenario(file);
+  const sim::SimSummary m = s.dim == 2 ? run_mission<2>(s, 3600.0) : run_mission<3>(s, 3600.0);
+  std::printf(
+      "mission %s: %s, time %.1f s, distance %.1f, energy %.1f, %u plans, %u reports, "
+      "closest %.2f\n",
+      file, m.arrived ? "arrived" : m.failure.c_str(), m.time_s, m.distance, m.energy, m.plans,
+      m.reports, m.closest);
+  EXPECT_TRUE(m.arrived) << m.failure;
 }
 
 }  // namespace

@@ -27,8 +27,16 @@ auvplan_vcan_test(vcan_selftest auvplan-can-selftest selftest_inside.sh)
 
 # auvplan-node end to end: driven with cansend and a python-can client,
 # checked from candump -L with the DBC.
-auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
-  ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json)
+# With auvplan-sim built, the same VM then runs one mission: node + sim on
+# vcan0, obstacles found by the sim's sonar (sim_mission_scenario.json).
+if(TARGET auvplan-sim)
+  auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
+    ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json vcan0 $<TARGET_FILE:auvplan-sim>
+    ${CMAKE_CURRENT_SOURCE_DIR}/sim_mission_scenario.json)
+else()
+  auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
+    ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json)
+endif()
 
 # auvplan-node under kernel-level faults: a cangen flood far beyond the
 # per-tick budget, every send refused with ENOBUFS (tc qdisc), a tbf

@@ -1,5 +1,5 @@
 #!/bin/bash
-# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME]
+# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME [SIM_BINARY MISSION.json]]
 #
 # Runs inside the vcan VM (tests/vcan/run_in_qemu.sh) or on any Linux box
 # with a CAN interface up. Starts auvplan-node on IFNAME with the scenario,
@@ -8,10 +8,15 @@
 # current path), runs a python-can client round trip, stops the node with
 # SIGINT, and checks the log with node_e2e_check.py (plans, waypoints,
 # avoidance, heartbeat rate, malformed count, obstacle-to-plan latency).
+# With SIM_BINARY and MISSION it then runs one node + sim mission in the
+# same VM (sim_mission_inside.sh), whatever the checker said, and fails if
+# either failed.
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 ifname="${3:-vcan0}"
+sim_bin="${4:-}"
+mission="${5:-}"
 here=$(dirname "$(realpath "$0")")
 dbc="$here/../../tools/can/auvplan.dbc"
 python=/usr/bin/python3  # Debian's, with python3-can
@@ -86,7 +91,15 @@ if [ -n "$client_t" ]; then
 else
   cp "$dump" "$work/main.log"
 fi
+checker_rc=0
 "$python" "$here/node_e2e_check.py" "$dbc" "$scenario" "$work/main.log" \
   --goal "$goal" --vehicle "$vehicle" --obstacle "$obstacle" --malformed "$malformed" ||
-  fail "checker"
+  checker_rc=$?
+mission_rc=0
+if [ -n "$sim_bin" ]; then
+  "$here/sim_mission_inside.sh" "$bin" "$sim_bin" "${mission:?MISSION must follow SIM_BINARY}" \
+    "$ifname" || mission_rc=$?
+fi
+[ "$checker_rc" = 0 ] || fail "checker"
+[ "$mission_rc" = 0 ] || fail "mission (sim_mission_inside.sh)"
 pass
