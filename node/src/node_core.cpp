@@ -6,6 +6,7 @@
 
 #include <auvplan/core/arena.h>
 #include <auvplan/core/assert.h>
+#include <auvplan/core/waypoints.h>
 
 namespace auvplan::node {
 
@@ -198,6 +199,11 @@ Cell NodeCore::published_cell(std::uint32_t k) const noexcept {
   AUVPLAN_ASSERT(k < pub_size_);
   const CanCell& c = storage_.path[k];
   return Cell{c.x, c.y, c.z};
+}
+
+Cell NodeCore::published_frame_cell(std::uint32_t k) const noexcept {
+  AUVPLAN_ASSERT(k < published_frames());
+  return published_cell(wp_mode_ ? storage_.waypoints[k] : k);
 }
 
 std::size_t NodeCore::linear(const Cell& c) const noexcept {
@@ -765,6 +771,7 @@ void NodeCore::consider_publishing() noexcept {
     }
     if (tail) return;
   }
+  if (!force_publish_ && n != 0U && still_on_waypoints(n)) return;
   force_publish_ = false;
   if (pub_active_) ++stats_.plans_preempted;
   for (std::uint32_t k = 0; k < n; ++k) {
@@ -773,6 +780,7 @@ void NodeCore::consider_publishing() noexcept {
                       static_cast<std::uint16_t>(c.z)};
   }
   pub_size_ = n;
+  wp_mode_ = config_.publish_waypoints && n != 0U && prune_waypoints();
   pub_cost_ = ops_.start_cost(ops_.ctx);
   plan_id_ = static_cast<std::uint16_t>(plan_id_ == 0xFFFFU ? 1U : plan_id_ + 1U);
   ++stats_.plans_published;
@@ -780,6 +788,99 @@ void NodeCore::consider_publishing() noexcept {
   log_line(
       hal::LogLevel::kInfo,
       LogLine().str("node: plan ").num(plan_id_).str(", ").num(n).str(" cells, to ").cell(goal_));
+}
+
+// Greedy line-of-sight pruning of path[0..pub_size_) into the waypoint
+// indices: from each kept waypoint a, the furthest j <= a + waypoint_span
+// with segment_clear(a, j) before the first j that fails. false (publish
+// cells) when the waypoints do not fit. Work, charged to the budget: the
+// cells of the segments tested, O(pub_size_ * waypoint_span^2) at worst.
+bool NodeCore::prune_waypoints() noexcept {
+  const std::uint32_t n = pub_size_;
+  const std::uint32_t span = config_.waypoint_span < 2U ? 2U : config_.waypoint_span;
+  if (storage_.waypoints == nullptr || storage_.waypoint_capacity == 0U ||
+      ops_.segment_clear == nullptr)
+    return false;
+  const CanCell* path = storage_.path;
+  auto cell = [path](std::uint32_t k) { return Cell{path[k].x, path[k].y, path[k].z}; };
+  std::uint64_t work = 0;
+  std::uint32_t count = 0;
+  std::uint32_t a = 0;
+  storage_.waypoints[count++] = 0;
+  while (a + 1U < n) {
+    std::uint32_t best = a + 1U;
+    const std::uint32_t last = n - 1U < a + span ? n - 1U : a + span;
+    for (std::uint32_t j = a + 2U; j <= last; ++j) {
+      work += j - a;
+      if (!ops_.segment_clear(ops_.ctx, cell(a), cell(j))) break;
+      best = j;
+    }
+    if (count == storage_.waypoint_capacity) {
+      ++stats_.waypoint_overflows;
+      (void)charge(work);
+      return false;
+    }
+    storage_.waypoints[count++] = static_cast<std::uint16_t>(best);
+    a = best;
+  }
+  wp_count_ = count;
+  (void)charge(work);
+  return true;
+}
+
+// Waypoint mode: the new path (n cells from the vehicle's cell) needs no
+// new plan when the vehicle's cell lies on a published segment k -> k+1,
+// the new path joins the published cells at or before waypoint k+1 and
+// agrees with them from there to the goal, and every published segment
+// from k on is still clear (the map may have changed). O(n + the cells of
+// the published segments), charged to the budget.
+bool NodeCore::still_on_waypoints(std::uint32_t n) noexcept {
+  if (!wp_mode_ || pub_size_ == 0U || wp_count_ < 2U) return false;
+  const CanCell* path = storage_.path;
+  auto cell = [path](std::uint32_t k) { return Cell{path[k].x, path[k].y, path[k].z}; };
+  std::uint32_t common = 0;
+  while (common < n && common < pub_size_) {
+    const Cell c = ops_.path_cell(ops_.ctx, n - 1U - common);
+    if (c != cell(pub_size_ - 1U - common)) break;
+    ++common;
+  }
+  std::uint64_t work = common + 1U;
+  if (common == 0U) {
+    (void)charge(work);
+    return false;
+  }
+  const std::uint32_t join = pub_size_ - common;
+  const Cell v = ops_.path_cell(ops_.ctx, 0);
+  std::uint32_t k = 0;
+  bool found = false;
+  for (; k + 1U < wp_count_ && !found; ++k) {
+    const std::uint32_t b = storage_.waypoints[k + 1U];
+    if (b < join) continue;
+    const Cell ca = cell(storage_.waypoints[k]);
+    const Cell cb = cell(b);
+    work += static_cast<std::uint64_t>(waypoint_detail::iabs(cb.x - ca.x) +
+                                       waypoint_detail::iabs(cb.y - ca.y) +
+                                       waypoint_detail::iabs(cb.z - ca.z));
+    (void)waypoint_detail::walk(
+        ca, cb,
+        [&](const Cell& c, double, double) {
+          found = found || c == v;
+          return !found;
+        },
+        [](const Cell&) { return true; });
+    if (found) break;
+  }
+  bool clear = found;
+  for (std::uint32_t s = k; clear && s + 1U < wp_count_; ++s) {
+    const Cell ca = cell(storage_.waypoints[s]);
+    const Cell cb = cell(storage_.waypoints[s + 1U]);
+    work += static_cast<std::uint64_t>(waypoint_detail::iabs(cb.x - ca.x) +
+                                       waypoint_detail::iabs(cb.y - ca.y) +
+                                       waypoint_detail::iabs(cb.z - ca.z));
+    clear = ops_.segment_clear(ops_.ctx, ca, cb);
+  }
+  (void)charge(work);
+  return clear;
 }
 
 void NodeCore::restart_publication() noexcept {
@@ -832,7 +933,7 @@ void NodeCore::transmit(std::uint64_t now) noexcept {
     if (!send_plan_frame()) return;
     --budget;
     ++pub_next_;
-    if (pub_next_ == static_cast<std::int32_t>(pub_size_)) {
+    if (pub_next_ == static_cast<std::int32_t>(published_frames())) {
       pub_active_ = false;
       ++stats_.plans_completed;
     }
@@ -899,14 +1000,16 @@ bool NodeCore::send_plan_frame() noexcept {
   if (pub_next_ < 0) {
     PlanHeaderMsg h;
     h.plan_id = plan_id_;
-    h.waypoint_count = static_cast<std::uint16_t>(pub_size_);
+    h.waypoint_count = static_cast<std::uint16_t>(published_frames());
     h.cost = pub_cost_ >= 0.0 ? pub_cost_ : 0.0;
     return send_msg(h, MessageKind::kPlanHeader);
   }
   WaypointMsg w;
   w.plan_id_low = static_cast<std::uint8_t>(plan_id_ & 0xFFU);
   w.sequence = static_cast<std::uint16_t>(pub_next_);
-  w.cell = storage_.path[pub_next_];
+  w.cell =
+      storage_
+          .path[wp_mode_ ? storage_.waypoints[pub_next_] : static_cast<std::uint32_t>(pub_next_)];
   return send_msg(w, MessageKind::kWaypoint);
 }
 

@@ -3,6 +3,7 @@
 // queue overruns, and published plans checked as paths on the planner's grid.
 #include <auvplan/node/planner_node.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <deque>
@@ -866,6 +867,120 @@ TEST(PlannerNodeSlots, CurrentDeadBandAndRateLimit) {
 }
 
 }  // namespace slots
+
+// ---- waypoint publishing (NodeConfig::publish_waypoints)
+
+namespace waypoint_test {
+
+// Independent check of one straight segment between cell centres on the
+// truth map: every cell it crosses and (no corner cutting) every cell it
+// touches at an edge or corner is free. Sampled densely, not by the core's
+// exact walk: a point at distance < 1e-6 from a cell's closed square counts.
+bool segment_free(const std::vector<std::uint8_t>& blocked, std::int32_t w, std::int32_t h,
+                  const Cell& a, const Cell& b) {
+  const double dx = b.x - a.x;
+  const double dy = b.y - a.y;
+  const int samples = 400 * (1 + static_cast<int>(std::abs(dx) + std::abs(dy)));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const double x = a.x + t * dx;
+    const double y = a.y + t * dy;
+    for (std::int32_t cy = static_cast<std::int32_t>(std::floor(y)) - 1; cy <= y + 1; ++cy) {
+      for (std::int32_t cx = static_cast<std::int32_t>(std::floor(x)) - 1; cx <= x + 1; ++cx) {
+        if (cx < 0 || cy < 0 || cx >= w || cy >= h) continue;
+        if (blocked[static_cast<std::size_t>(cy) * w + cx] == 0U) continue;
+        if (std::abs(x - cx) <= 0.5 + 1e-6 && std::abs(y - cy) <= 0.5 + 1e-6) return false;
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace waypoint_test
+
+// Random 2D maps: the waypoint plan starts at the vehicle, ends at the
+// goal, is a subsequence of the node's cell path, and each of its segments
+// is free on the truth map (checked by sampling); the cells plan of the
+// same map sends every cell.
+TEST(PlannerNodeWaypoints, RandomMapsSegmentsFreeAndSubsequenceOfCells) {
+  constexpr std::int32_t kW = 32;
+  constexpr std::int32_t kH = 24;
+  std::uint64_t seed = 99;
+  auto rnd = [&seed](std::uint32_t n) {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<std::uint32_t>((seed >> 33) % n);
+  };
+  int checked = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    std::vector<std::uint8_t> blocked(static_cast<std::size_t>(kW * kH), 0U);
+    std::vector<std::pair<Cell, Cell>> boxes;
+    for (std::int32_t y = 0; y < kH; ++y) {
+      for (std::int32_t x = 0; x < kW; ++x) {
+        if ((x < 2 && y < 2) || (x >= kW - 2 && y >= kH - 2) || rnd(100) >= 20) continue;
+        blocked[static_cast<std::size_t>(y * kW + x)] = 1U;
+        boxes.push_back({Cell{x, y, 0}, Cell{x, y, 0}});
+      }
+    }
+    const Cell start{0, 0, 0};
+    const Cell goal{kW - 1, kH - 1, 0};
+    NodeConfig wcfg;
+    wcfg.publish_waypoints = true;
+    Rig<Planner2> wp(Dims{kW, kH, 1}, wcfg, CostParams{}, boxes);
+    Rig<Planner2> cells(Dims{kW, kH, 1}, NodeConfig{}, CostParams{}, boxes);
+    for (auto* r : {&wp, &cells}) {
+      r->goal(goal);
+      r->position(start);
+      r->settle(2000);
+    }
+    if (cells.node->state() != PlannerState::kPathValid) {
+      EXPECT_NE(wp.node->state(), PlannerState::kPathValid);
+      continue;  // no path on this map
+    }
+    ASSERT_EQ(wp.node->state(), PlannerState::kPathValid) << "trial " << trial;
+    const std::vector<Plan> wplans = plans_sent(wp.bus);
+    const std::vector<Plan> cplans = plans_sent(cells.bus);
+    ASSERT_FALSE(wplans.empty());
+    ASSERT_FALSE(cplans.empty());
+    const Plan& w = wplans.back();
+    const Plan& c = cplans.back();
+    ASSERT_TRUE(w.complete());
+    ASSERT_TRUE(c.complete());
+    EXPECT_EQ(c.count, cells.node->published_size());
+    EXPECT_EQ(w.cells.front(), start);
+    EXPECT_EQ(w.cells.back(), goal);
+    EXPECT_LE(w.count, wp.node->published_size());
+    EXPECT_EQ(w.count, wp.node->published_frames());
+    std::uint32_t k = 0;  // the waypoints are a subsequence of the cell path
+    for (const Cell& q : w.cells) {
+      while (k < wp.node->published_size() && wp.node->published_cell(k) != q) ++k;
+      EXPECT_LT(k, wp.node->published_size()) << "waypoint not on the cell path, trial " << trial;
+    }
+    for (std::size_t i = 1; i < w.cells.size(); ++i) {
+      EXPECT_TRUE(waypoint_test::segment_free(blocked, kW, kH, w.cells[i - 1], w.cells[i]))
+          << "trial " << trial << " segment " << i;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+// Open water: a long plan collapses to a few waypoints (span 16: at most
+// 16 cells per segment).
+TEST(PlannerNodeWaypoints, OpenWaterFewWaypoints) {
+  NodeConfig cfg;
+  cfg.publish_waypoints = true;
+  Rig<Planner2> r(Dims{80, 80, 1}, cfg);
+  r.goal(Cell{79, 50, 0});
+  r.position(Cell{0, 0, 0});
+  r.settle(2000);
+  ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+  const std::vector<Plan> plans = plans_sent(r.bus);
+  ASSERT_FALSE(plans.empty());
+  const std::uint32_t cells = r.node->published_size();
+  EXPECT_EQ(cells, 80U);
+  EXPECT_LE(plans.back().count * 5U, cells);
+  EXPECT_GE(plans.back().count, 2U);
+}
 
 }  // namespace
 }  // namespace auvplan::node

@@ -25,6 +25,8 @@ namespace {
 
 using namespace auvplan;
 
+// Owned by value, never deleted through the interface.
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 struct QueueBus final : public hal::CanBus {
   std::deque<hal::CanFrame> rx;
   std::vector<hal::CanFrame> tx;
@@ -41,17 +43,21 @@ struct QueueBus final : public hal::CanBus {
   hal::CanBusState state() const override { return {}; }
 };
 
+// Owned by value, never deleted through the interface.
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 struct TestClock final : public hal::Clock {
   std::uint64_t t = 0;
   std::uint64_t now_ns() const override { return t; }
 };
 
+// Owned by value, never deleted through the interface.
+// NOLINTNEXTLINE(cppcoreguidelines-virtual-class-destructor)
 struct NullLog final : public hal::LogSink {
   void write(hal::LogLevel, const char*) override {}
 };
 
 template <int kDim>
-sim::SimSummary run_mission(const cli::Scenario& s, double max_s) {
+sim::SimSummary run_mission(const cli::Scenario& s, double max_s, bool waypoints = false) {
   using Planner = GridPlanner<kDim, CostModel<kDim>, false>;
   using Node = node::PlannerNode<Planner>;
   PlannerConfig cfg;
@@ -67,7 +73,9 @@ sim::SimSummary run_mission(const cli::Scenario& s, double max_s) {
   QueueBus bus;
   TestClock clock;
   NullLog log;
-  auto n = std::make_unique<Node>(bus, clock, log, *planner, node::NodeConfig{});
+  node::NodeConfig config;
+  config.publish_waypoints = waypoints;
+  auto n = std::make_unique<Node>(bus, clock, log, *planner, config);
   std::vector<std::uint8_t> nmem(Node::bytes_required(*planner));
   Arena narena(nmem.data(), nmem.size());
   EXPECT_EQ(n->init(narena), Status::kOk);
@@ -92,9 +100,11 @@ sim::SimSummary run_mission(const cli::Scenario& s, double max_s) {
 
 std::string data(const char* rel) { return std::string(AUVPLAN_SOURCE_DIR) + "/" + rel; }
 
-TEST(SimMission, VcanScenarioArrivesAfterDiscoveries) {
+class SimMissionPublish : public ::testing::TestWithParam<bool> {};
+
+TEST_P(SimMissionPublish, VcanScenarioArrivesAfterDiscoveries) {
   const cli::Scenario s = cli::load_scenario(data("tests/vcan/sim_mission_scenario.json"));
-  const sim::SimSummary m = run_mission<2>(s, 400.0);
+  const sim::SimSummary m = run_mission<2>(s, 400.0, GetParam());
   EXPECT_TRUE(m.arrived) << m.failure;
   EXPECT_GT(m.reports, 0U);
   EXPECT_GE(m.plans, 2U);
@@ -106,7 +116,7 @@ TEST(SimMission, VcanScenarioArrivesAfterDiscoveries) {
 // Random maps, 2D and 3D, nothing known up front, a uniform current: every
 // mission that has a path on the truth map must arrive (a blocked start or
 // goal is cleared first), never entering a blocked cell.
-TEST(SimMission, RandomUnknownMapsArrive) {
+TEST_P(SimMissionPublish, RandomUnknownMapsArrive) {
   std::uint64_t seed = 12345;
   auto rnd = [&seed](std::uint32_t n) {
     seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
@@ -138,17 +148,25 @@ TEST(SimMission, RandomUnknownMapsArrive) {
     json += "]}";
     SCOPED_TRACE(json);
     const cli::Scenario s = cli::load_scenario_text(json, "random.json");
-    const sim::SimSummary m = three ? run_mission<3>(s, 600.0) : run_mission<2>(s, 600.0);
+    const sim::SimSummary m =
+        three ? run_mission<3>(s, 600.0, GetParam()) : run_mission<2>(s, 600.0, GetParam());
     EXPECT_TRUE(m.arrived) << m.failure;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(CellsAndWaypoints, SimMissionPublish, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? "waypoints" : "cells";
+                         });
 
 // Manual: AUVPLAN_SIM_SCENARIO=FILE runs that mission in process (docs/sim.md).
 TEST(SimMission, ScenarioFromEnvironment) {
   const char* file = std::getenv("AUVPLAN_SIM_SCENARIO");
   if (file == nullptr) GTEST_SKIP() << "AUVPLAN_SIM_SCENARIO not set";
   const cli::Scenario s = cli::load_scenario(file);
-  const sim::SimSummary m = s.dim == 2 ? run_mission<2>(s, 3600.0) : run_mission<3>(s, 3600.0);
+  const bool wp = std::getenv("AUVPLAN_SIM_WAYPOINTS") != nullptr;
+  const sim::SimSummary m =
+      s.dim == 2 ? run_mission<2>(s, 3600.0, wp) : run_mission<3>(s, 3600.0, wp);
   std::printf(
       "mission %s: %s, time %.1f s, distance %.1f, energy %.1f, %u plans, %u reports, "
       "closest %.2f\n",

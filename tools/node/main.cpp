@@ -56,6 +56,9 @@ constexpr const char* kUsage =
     "  --current-interval-ms N  least time between applied current changes\n"
     "                         (default 1000)\n"
     "  --stale-ms N           position age that reports input_stale (default 2000)\n"
+    "  --publish cells|waypoints  every path cell (default), or line-of-sight\n"
+    "                         waypoints (docs/node.md)\n"
+    "  --waypoint-span N      path cells scanned per waypoint (default 16)\n"
     "  --idle                 ignore the scenario's start/goal; wait for CAN\n"
     "  --verbose              debug log\n"
     "  --help                 this text\n"
@@ -132,6 +135,17 @@ int parse(int argc, char** argv, Options& o) {
     } else if (a == "--stale-ms") {
       if (!number("--stale-ms", 1, 3600000, n)) return kExitUsage;
       o.node.stale_timeout_ns = std::uint64_t{n} * 1000000ULL;
+    } else if (a == "--publish") {
+      const char* v = value("--publish");
+      if (v == nullptr) return kExitUsage;
+      const std::string m = v;
+      if (m != "waypoints" && m != "cells") {
+        std::fprintf(stderr, "auvplan-node: --publish: '%s' is not 'waypoints' or 'cells'\n", v);
+        return kExitUsage;
+      }
+      o.node.publish_waypoints = m == "waypoints";
+    } else if (a == "--waypoint-span") {
+      if (!number("--waypoint-span", 2, 4096, o.node.waypoint_span)) return kExitUsage;
     } else if (a == "--idle") {
       o.idle = true;
     } else if (a == "--verbose") {
@@ -226,10 +240,11 @@ int run(const cli::Scenario& s, const Options& o) {
   }
   std::fprintf(stderr,
                "auvplan-node: %s on %s: %dD %s, %d x %d x %d cells, planner %zu KiB, tick %u ms, "
-               "%u expansions, %u rx / %u tx frames per tick\n",
+               "%u expansions, %u rx / %u tx frames per tick, publishing %s\n",
                s.file.c_str(), o.can.c_str(), kDim, kLattice ? "lattice" : "plain", s.dims.width,
                s.dims.height, s.dims.depth, bytes >> 10U, o.tick_ms, o.node.max_expansions_per_tick,
-               o.node.max_rx_frames_per_tick, o.node.max_tx_frames_per_tick);
+               o.node.max_rx_frames_per_tick, o.node.max_tx_frames_per_tick,
+               o.node.publish_waypoints ? "waypoints" : "cells");
 
   // ---- run: no allocation from here on. tick() runs on the timer only
   // (port_linux::run_periodic, docs/node.md "The daemon").

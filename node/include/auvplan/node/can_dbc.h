@@ -150,7 +150,8 @@ inline constexpr SignalSpec kPlanHeaderCost{32U, 28U, false, 0.01, 0.0, 0LL, 268
 /// Rolling counter, +1 mod 16 per PlanHeader frame.
 inline constexpr SignalSpec kPlanHeaderCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
 
-// Waypoint (sent by PLANNER): One cell of a published plan.
+// Waypoint (sent by PLANNER): One point of a published plan: every path cell, or (node option
+// --publish waypoints) line-of-sight waypoints joined by straight segments between cell centres.
 inline constexpr std::uint32_t kWaypointId = 0x18A00022U;
 inline constexpr std::uint8_t kWaypointDlc = 8U;
 /// Bits covered by a signal; every other bit is reserved and must be 0.

@@ -52,6 +52,13 @@ struct NodeConfig {
   /// At most one applied change per scope (uniform field; the batch of
   /// per-cell values) per this interval; newer values wait in their slot.
   std::uint64_t current_min_interval_ns = 1000000000ULL;
+  /// Publish line-of-sight waypoints instead of every cell (docs/node.md
+  /// "Waypoints"): from each kept waypoint the furthest of the next
+  /// waypoint_span path cells that a straight segment reaches (segment_clear:
+  /// free cells, corner rule, outside r_min) up to the first blocked sight
+  /// line. A plan with more waypoints than the node holds goes out as cells.
+  bool publish_waypoints = false;
+  std::uint32_t waypoint_span = 16;  ///< path cells scanned per waypoint, >= 2
 };
 
 /// Node counters. They only go up (wrap at 2^32).
@@ -73,24 +80,25 @@ struct NodeStats {
   std::uint32_t error_frames = 0;         ///< controller error frames read
   std::uint32_t bus_off_events = 0;       ///< transitions into bus-off
   std::uint32_t error_passive_events = 0;
-  std::uint32_t unsupported = 0;       ///< valid messages the planner cannot apply
-  std::uint32_t events_applied = 0;    ///< slot values and obstacle boxes applied
-  std::uint32_t currents_ignored = 0;  ///< within the dead-band of the value in force
-  std::uint32_t tx_frames = 0;         ///< frames the bus accepted
-  std::uint32_t tx_deferred = 0;       ///< sends refused (full/bus-off), retried next tick
-  std::uint32_t tx_errors = 0;         ///< sends that failed otherwise (also retried)
-  std::uint32_t plans_published = 0;   ///< headers started
-  std::uint32_t plans_completed = 0;   ///< last waypoint sent
-  std::uint32_t plans_preempted = 0;   ///< publication cut short by a newer plan
-  std::uint32_t paths_too_long = 0;    ///< paths beyond the node's path capacity
-  std::uint32_t clock_jumps_back = 0;  ///< hal::Clock went backwards (timers re-based)
-  std::uint64_t expansions = 0;        ///< planner expansions, total
-  std::uint64_t cells_visited = 0;     ///< box / clear cells the node walked
-  std::uint64_t cells_changed = 0;     ///< cells whose occupancy the node changed
-  std::uint64_t work_units = 0;        ///< budget units charged, total (docs/realtime.md)
-  std::uint32_t last_step_us = 0;      ///< duration of the last planner step
-  std::uint32_t max_call_us = 0;       ///< longest single planner call seen
-  std::uint64_t planner_ns = 0;        ///< time inside timed planner calls, total
+  std::uint32_t unsupported = 0;         ///< valid messages the planner cannot apply
+  std::uint32_t events_applied = 0;      ///< slot values and obstacle boxes applied
+  std::uint32_t currents_ignored = 0;    ///< within the dead-band of the value in force
+  std::uint32_t tx_frames = 0;           ///< frames the bus accepted
+  std::uint32_t tx_deferred = 0;         ///< sends refused (full/bus-off), retried next tick
+  std::uint32_t tx_errors = 0;           ///< sends that failed otherwise (also retried)
+  std::uint32_t plans_published = 0;     ///< headers started
+  std::uint32_t plans_completed = 0;     ///< last waypoint sent
+  std::uint32_t plans_preempted = 0;     ///< publication cut short by a newer plan
+  std::uint32_t paths_too_long = 0;      ///< paths beyond the node's path capacity
+  std::uint32_t waypoint_overflows = 0;  ///< waypoint plans sent as cells (too many waypoints)
+  std::uint32_t clock_jumps_back = 0;    ///< hal::Clock went backwards (timers re-based)
+  std::uint64_t expansions = 0;          ///< planner expansions, total
+  std::uint64_t cells_visited = 0;       ///< box / clear cells the node walked
+  std::uint64_t cells_changed = 0;       ///< cells whose occupancy the node changed
+  std::uint64_t work_units = 0;          ///< budget units charged, total (docs/realtime.md)
+  std::uint32_t last_step_us = 0;        ///< duration of the last planner step
+  std::uint32_t max_call_us = 0;         ///< longest single planner call seen
+  std::uint64_t planner_ns = 0;          ///< time inside timed planner calls, total
 };
 
 /// Stable lower-case name ("path_valid") of a heartbeat state. O(1).
@@ -136,6 +144,10 @@ struct PlannerOps {
   std::uint32_t (*path_size)(const void* ctx) = nullptr;
   Cell (*path_cell)(const void* ctx, std::uint32_t k) = nullptr;
   double (*start_cost)(const void* ctx) = nullptr;
+  /// Whether the vehicle may fly straight from the centre of a to that of b
+  /// (core segment_clear, or the grid's free-cell and corner rule for a
+  /// planner without a threat term). O(|b - a|_1).
+  bool (*segment_clear)(const void* ctx, const Cell& a, const Cell& b) = nullptr;
 };
 
 /// Work units (1 = one edge-cost evaluation or one cell visited) derived
@@ -153,6 +165,8 @@ struct NodeStorage {
   std::uint32_t obstacle_capacity = 0;
   CanCell* path = nullptr;  ///< copy of the plan being published
   std::uint32_t path_capacity = 0;
+  std::uint16_t* waypoints = nullptr;  ///< indices into path of the published waypoints
+  std::uint32_t waypoint_capacity = 0;
 };
 
 class NodeCore {
@@ -204,6 +218,13 @@ class NodeCore {
   [[nodiscard]] bool clear_in_progress() const noexcept { return job_.active && job_.clear; }
   [[nodiscard]] std::uint32_t published_size() const noexcept { return pub_size_; }
   [[nodiscard]] Cell published_cell(std::uint32_t k) const noexcept;
+  /// Frames of the plan being (or last) published after its header: the
+  /// waypoints in waypoint mode, else published_size(). O(1).
+  [[nodiscard]] std::uint32_t published_frames() const noexcept {
+    return wp_mode_ ? wp_count_ : pub_size_;
+  }
+  /// Cell of Waypoint frame k (k < published_frames()). O(1).
+  [[nodiscard]] Cell published_frame_cell(std::uint32_t k) const noexcept;
 
  private:
   struct Job {
@@ -245,6 +266,8 @@ class NodeCore {
   void run_planner() noexcept;
   void consider_publishing() noexcept;
   void restart_publication() noexcept;
+  bool prune_waypoints() noexcept;
+  bool still_on_waypoints(std::uint32_t n) noexcept;
   void update_state(std::uint64_t now) noexcept;
   void transmit(std::uint64_t now) noexcept;
   template <class Msg>
@@ -329,6 +352,8 @@ class NodeCore {
   std::uint16_t plan_id_ = 0;
   bool pub_active_ = false;
   std::int32_t pub_next_ = -1;
+  bool wp_mode_ = false;  ///< the published plan is waypoints
+  std::uint32_t wp_count_ = 0;
 };
 
 }  // namespace auvplan::node

@@ -25,6 +25,7 @@
 #include <auvplan/core/geometry.h>
 #include <auvplan/core/grid_planner.h>
 #include <auvplan/core/status.h>
+#include <auvplan/core/waypoints.h>
 #include <auvplan/node/node_core.h>
 
 namespace auvplan::node {
@@ -59,10 +60,14 @@ struct DefersChanges<P, std::void_t<decltype(P::kQueuedField)>>
 /// kQueueCapacity: obstacle reports waiting (the FIFO; positions, goals,
 /// currents and commands have slots). kMaxPathCells: the longest plan the
 /// node can publish (a copy is kept while sending; 6 bytes per cell).
-template <class Planner, std::size_t kQueueCapacity = 64, std::size_t kMaxPathCells = 4096>
+/// kMaxWaypoints: the most waypoints a plan published in waypoint mode
+/// (NodeConfig::publish_waypoints) may have; 2 bytes each.
+template <class Planner, std::size_t kQueueCapacity = 64, std::size_t kMaxPathCells = 4096,
+          std::size_t kMaxWaypoints = 1024>
 class PlannerNode {
   static_assert(kQueueCapacity >= 1, "the obstacle FIFO holds at least one report");
   static_assert(kMaxPathCells >= 1 && kMaxPathCells <= 65535, "waypoint sequence is 16 bit");
+  static_assert(kMaxWaypoints >= 1 && kMaxWaypoints <= 65535, "waypoint sequence is 16 bit");
 
  public:
   static constexpr int kDim = Planner::GridType::kMoves == 8 ? 2 : 3;
@@ -73,7 +78,8 @@ class PlannerNode {
       : planner_(planner),
         core_(bus, clock, log, config,
               NodeStorage{obstacles_, static_cast<std::uint32_t>(kQueueCapacity), path_,
-                          static_cast<std::uint32_t>(kMaxPathCells)}) {}
+                          static_cast<std::uint32_t>(kMaxPathCells), waypoints_,
+                          static_cast<std::uint32_t>(kMaxWaypoints)}) {}
   PlannerNode(const PlannerNode&) = delete;
   PlannerNode& operator=(const PlannerNode&) = delete;
 
@@ -167,6 +173,11 @@ class PlannerNode {
   [[nodiscard]] Cell published_cell(std::uint32_t k) const noexcept {
     return core_.published_cell(k);
   }
+  /// Waypoint frames of that plan (NodeCore::published_frames) and their cells.
+  [[nodiscard]] std::uint32_t published_frames() const noexcept { return core_.published_frames(); }
+  [[nodiscard]] Cell published_frame_cell(std::uint32_t k) const noexcept {
+    return core_.published_frame_cell(k);
+  }
 
  private:
   static Planner& p(void* ctx) noexcept { return *static_cast<Planner*>(ctx); }
@@ -224,12 +235,25 @@ class PlannerNode {
     o.path_size = [](const void* c) { return p(c).path_size(); };
     o.path_cell = [](const void* c, std::uint32_t k) { return p(c).path_cell(k); };
     o.start_cost = [](const void* c) { return p(c).start_cost(); };
+    o.segment_clear = [](const void* c, const Cell& a, const Cell& b) {
+      const auto& grid = p(c).grid();
+      using CostType = std::decay_t<decltype(p(c).cost())>;
+      if constexpr (std::is_same_v<CostType, CostModel<kDim>>) {
+        return segment_clear(grid, p(c).cost(), a, b);
+      } else {
+        if (!grid.in_bounds(a) || !grid.in_bounds(b)) return false;
+        return waypoint_detail::walk(
+            a, b, [&](const Cell& q, double, double) { return !grid.blocked(grid.index(q)); },
+            [&](const Cell& q) { return grid.corner_cutting() || !grid.blocked(grid.index(q)); });
+      }
+    };
     return o;
   }
 
   Planner& planner_;
   ObstacleBox obstacles_[kQueueCapacity] = {};
   CanCell path_[kMaxPathCells] = {};
+  std::uint16_t waypoints_[kMaxWaypoints] = {};
   NodeCore core_;
 };
 
