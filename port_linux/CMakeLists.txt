@@ -1,6 +1,7 @@
 # Linux port of the hal: SocketCAN, CLOCK_MONOTONIC, stderr log, panic,
 # and a poll-based event loop. Hosts and aarch64 vehicle computers only.
 add_library(auvplan_port_linux STATIC
+  src/boot_epoch.cpp
   src/event_loop.cpp
   src/monotonic_clock.cpp
   src/panic.cpp

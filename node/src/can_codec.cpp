@@ -258,6 +258,7 @@ EncodeStatus encode(const CurrentMeasurementMsg& msg, CanFrame& frame) noexcept 
 EncodeStatus encode(const HeartbeatMsg& msg, CanFrame& frame) noexcept {
   Packer p;
   p.put(dbc::kHeartbeatState, as_raw(msg.state));
+  p.put(dbc::kHeartbeatEpoch, msg.epoch);
   p.put(dbc::kHeartbeatUptimeS, msg.uptime_s);
   p.put(dbc::kHeartbeatPlanId, msg.plan_id);
   p.put(dbc::kHeartbeatCounter, msg.counter);
@@ -429,6 +430,7 @@ DecodeStatus decode(const CanFrame& frame, HeartbeatMsg& msg) noexcept {
   out.state = static_cast<PlannerState>(u.get<std::uint8_t>(dbc::kHeartbeatState));
   out.uptime_s = u.get<std::uint32_t>(dbc::kHeartbeatUptimeS);
   out.plan_id = u.get<std::uint16_t>(dbc::kHeartbeatPlanId);
+  out.epoch = u.get<std::uint8_t>(dbc::kHeartbeatEpoch);
   out.counter = u.get<std::uint8_t>(dbc::kHeartbeatCounter);
   if (!u.ok()) {
     return DecodeStatus::kOutOfRange;

@@ -879,6 +879,7 @@ void NodeCore::snapshot_status(std::uint64_t now) noexcept {
   hb_.state = state_;
   hb_.uptime_s = static_cast<std::uint32_t>((now - start_ns_) / 1000000000ULL);
   hb_.plan_id = plan_id_;
+  hb_.epoch = static_cast<std::uint8_t>(config_.epoch & 0x0FU);
   diag_rx_.frames_received = stats_.frames_received;
   diag_rx_.frames_malformed = stats_.frames_malformed;
   diag_drops_.frames_dropped = stats_.frames_dropped;

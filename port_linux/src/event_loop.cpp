@@ -63,6 +63,22 @@ Status EventLoop::init(int can_fd, std::uint32_t tick_period_us) {
   return Status::ok_status();
 }
 
+bool EventLoop::wait_tick() {
+  if (timer_fd_ < 0) return false;
+  for (;;) {
+    pollfd fd{timer_fd_, POLLIN, 0};
+    const int ready = ::poll(&fd, 1, -1);
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready != 1 || (fd.revents & POLLIN) == 0) return false;
+    std::uint64_t expirations = 0;
+    const ssize_t r = ::read(timer_fd_, &expirations, sizeof expirations);
+    if (r < 0 && (errno == EINTR || errno == EAGAIN)) continue;
+    if (r != static_cast<ssize_t>(sizeof expirations) || expirations == 0) return false;
+    missed_ticks_ += expirations - 1U;
+    return true;
+  }
+}
+
 Wakeup EventLoop::wait(int timeout_ms) {
   Wakeup w;
   if (stopped_) {

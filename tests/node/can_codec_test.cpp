@@ -132,13 +132,15 @@ TEST(CanCodec, InboundRoundTrips) {
 TEST(CanCodec, OutboundRoundTrips) {
   CanFrame f;
   {
-    HeartbeatMsg in{PlannerState::kInputStale, 0xFFFFFFFFU, 65535, 1};
+    HeartbeatMsg in{PlannerState::kInputStale, 0xFFFFFFFFU, 65535, 1, 15};
     HeartbeatMsg out;
     ASSERT_EQ(encode(in, f), EncodeStatus::kOk);
     ASSERT_EQ(decode(f, out), DecodeStatus::kOk);
     EXPECT_EQ(out.state, PlannerState::kInputStale);
     EXPECT_EQ(out.uptime_s, 0xFFFFFFFFU);
     EXPECT_EQ(out.plan_id, 65535);
+    EXPECT_EQ(out.epoch, 15);
+    EXPECT_EQ(f.data[0] >> 4U, 15);  // bits 4..7 of byte 0
   }
   {
     PlanHeaderMsg in{513, 42, 123.45, 2};
@@ -403,7 +405,7 @@ TEST(CanCodec, RejectsReservedBits) {
   EXPECT_EQ(decode(frame_with(0x18A00013U, 1ULL << 29), goal), DecodeStatus::kOutOfRange);
   EXPECT_EQ(decode(frame_with(0x18A00011U, 1ULL << 35), pos), DecodeStatus::kOutOfRange);
   EXPECT_EQ(decode(frame_with(0x18A00022U, 1ULL << 53), wp), DecodeStatus::kOutOfRange);
-  EXPECT_EQ(decode(frame_with(0x18A00020U, 1ULL << 4), hb), DecodeStatus::kOutOfRange);
+  EXPECT_EQ(decode(frame_with(0x18A00020U, 1ULL << 59), hb), DecodeStatus::kOutOfRange);
   EXPECT_EQ(decode(frame_with(0x18A00020U, 1ULL << 56), hb), DecodeStatus::kOutOfRange);
 }
 

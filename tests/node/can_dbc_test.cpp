@@ -264,10 +264,12 @@ std::vector<Adapter> adapters() {
       [](std::mt19937& r) {
         return HeartbeatMsg{uniform<PlannerState>(r, 0, 7),
                             uniform<std::uint32_t>(r, 0, 0xFFFFFFFF),
-                            uniform<std::uint16_t>(r, 0, 0xFFFF), random_counter(r)};
+                            uniform<std::uint16_t>(r, 0, 0xFFFF), random_counter(r),
+                            uniform<std::uint8_t>(r, 0, 15)};
       },
       [](const HeartbeatMsg& m) {
         return Signals{{"State", static_cast<double>(m.state)},
+                       {"Epoch", m.epoch},
                        {"UptimeS", m.uptime_s},
                        {"PlanId", m.plan_id},
                        {"Counter", m.counter}};

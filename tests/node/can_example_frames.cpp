@@ -83,11 +83,14 @@ void command(CommandType type, const char* name) {
        ks("CommandType", name) + ", " + kv("Counter", m.counter));
 }
 
+// The run of the example node (Heartbeat Epoch, 0..15).
+constexpr std::uint8_t kExampleEpoch = 5;
+
 void heartbeat(PlannerState state, const char* name, std::uint32_t uptime, std::uint16_t plan) {
-  HeartbeatMsg m{state, uptime, plan, g_tx.next(MessageKind::kHeartbeat)};
+  HeartbeatMsg m{state, uptime, plan, g_tx.next(MessageKind::kHeartbeat), kExampleEpoch};
   emit(MessageKind::kHeartbeat, must_encode(m),
-       ks("State", name) + ", " + kv("UptimeS", uptime) + ", " + kv("PlanId", plan) + ", " +
-           kv("Counter", m.counter));
+       ks("State", name) + ", " + kv("Epoch", m.epoch) + ", " + kv("UptimeS", uptime) + ", " +
+           kv("PlanId", plan) + ", " + kv("Counter", m.counter));
 }
 
 void plan(std::uint16_t id, const CanCell* cells, std::uint16_t count, double cost) {

@@ -252,6 +252,33 @@ TEST(PlannerNode, ObstacleOnThePathGivesANewPlanAroundIt) {
   EXPECT_EQ(plans[0].cells.size(), 13U);
 }
 
+// A restarted node (a new run, a new Epoch from the port) sends a Heartbeat
+// with its Epoch before any plan frame, and starts its PlanIds at 1: a
+// receiver that drops its plan in assembly on an Epoch change sees the new
+// run before any of its plan frames.
+TEST(PlannerNode, EpochInEveryHeartbeatBeforeAnyPlanFrame) {
+  for (const std::uint8_t epoch :
+       {std::uint8_t{0}, std::uint8_t{9}, std::uint8_t{15}, std::uint8_t{0x37}}) {
+    NodeConfig cfg;
+    cfg.epoch = epoch;
+    Rig<Planner3> r(kDims3, cfg);
+    r.goal({5, 5, 1});
+    r.position({1, 1, 1});
+    for (int i = 0; i < 3; ++i) {
+      r.tick(50);
+      r.position({1, 1, 1});
+    }
+    ASSERT_GT(r.bus.tx_size(), 0U);
+    EXPECT_EQ(r.bus.tx(0).id, message_id(MessageKind::kHeartbeat)) << int{epoch};
+    const auto hb = sent<HeartbeatMsg>(r.bus, MessageKind::kHeartbeat);
+    ASSERT_EQ(hb.size(), 2U);  // t = 0, 1 s
+    for (const HeartbeatMsg& m : hb) EXPECT_EQ(m.epoch, epoch & 0x0FU);
+    const auto plans = plans_sent(r.bus);
+    ASSERT_FALSE(plans.empty());
+    EXPECT_EQ(plans.front().id, 1U);
+  }
+}
+
 TEST(PlannerNode, HeartbeatAndDiagnosticsAtOneHertz) {
   Rig<Planner3> r(kDims3);
   r.goal({5, 5, 1});

@@ -1,6 +1,7 @@
 # port_linux tests that run on any Linux host, with or without SocketCAN.
 # The SocketCAN data path itself is exercised by tests/vcan (under QEMU).
 add_executable(port_linux_test
+  boot_epoch_test.cpp
   event_loop_test.cpp
   periodic_runner_test.cpp
   monotonic_clock_test.cpp

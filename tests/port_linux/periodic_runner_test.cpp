@@ -101,5 +101,61 @@ TEST(PeriodicRunner, RunsOnTheRealEventLoop) {
   EXPECT_GE(elapsed, 9U * 2000000U);  // the tenth tick comes 10 periods after init
 }
 
+// The drain after a stop: one task call per tick while busy, bounded.
+struct TickCountingLoop {
+  unsigned waits = 0;
+  unsigned fail_after = 1000;
+  bool wait_tick() { return ++waits <= fail_after; }
+};
+
+TEST(PeriodicRunner, DrainTicksWhileBusyAndNoLonger) {
+  TickCountingLoop loop;
+  unsigned ticks = 0;
+  // busy for 3 task calls
+  EXPECT_EQ(drain_periodic(
+                loop, [&ticks] { ++ticks; }, [&ticks] { return ticks < 3; }, 100),
+            3U);
+  EXPECT_EQ(ticks, 3U);
+  EXPECT_EQ(loop.waits, 3U);  // no wait once idle
+  // never idle: max_ticks bounds it
+  ticks = 0;
+  loop.waits = 0;
+  EXPECT_EQ(drain_periodic(
+                loop, [&ticks] { ++ticks; }, [] { return true; }, 7),
+            7U);
+  EXPECT_EQ(ticks, 7U);
+  // idle at once: no wait, no task
+  ticks = 0;
+  loop.waits = 0;
+  EXPECT_EQ(drain_periodic(
+                loop, [&ticks] { ++ticks; }, [] { return false; }, 7),
+            0U);
+  EXPECT_EQ(loop.waits, 0U);
+  // the timer fails: stops
+  loop.waits = 0;
+  loop.fail_after = 2;
+  EXPECT_EQ(drain_periodic(
+                loop, [&ticks] { ++ticks; }, [] { return true; }, 7),
+            2U);
+}
+
+// With the real EventLoop after a stop: wait() no longer blocks, wait_tick()
+// still waits one timer period per call.
+TEST(PeriodicRunner, DrainOnTheRealEventLoopWaitsForTheTimer) {
+  EventLoop loop;
+  ASSERT_TRUE(loop.init(-1, 2000).ok());  // 2 ms
+  ASSERT_EQ(raise(SIGTERM), 0);
+  const RunSummary r = run_periodic(loop, [] {});
+  EXPECT_EQ(r.stop_signal, SIGTERM);
+  const MonotonicClock clock;
+  const std::uint64_t start = clock.now_ns();
+  unsigned ticks = 0;
+  EXPECT_EQ(drain_periodic(
+                loop, [&ticks] { ++ticks; }, [] { return true; }, 5),
+            5U);
+  EXPECT_EQ(ticks, 5U);
+  EXPECT_GE(clock.now_ns() - start, 4U * 2000000U);
+}
+
 }  // namespace
 }  // namespace auvplan::port_linux

@@ -2,7 +2,8 @@
 //   auvplan-node --can vcan0 --scenario mission.yaml [--tick-ms 10] [--max-expansions N]
 // Loads the map and cost parameters from a scenario file, then runs
 // PlannerNode::tick() once per tick period (timerfd; not on CAN data) until
-// SIGINT or SIGTERM. Allocates at start-up only (scenario, planner arena).
+// SIGINT or SIGTERM; a plan half published then is finished first (at most
+// 1 s more). Allocates at start-up only (scenario, planner arena).
 #include <net/if.h>
 
 #include <cerrno>
@@ -20,6 +21,7 @@
 #include <auvplan/core/status.h>
 #include <auvplan/node/can_codec.h>
 #include <auvplan/node/planner_node.h>
+#include <auvplan/port_linux/boot_epoch.h>
 #include <auvplan/port_linux/event_loop.h>
 #include <auvplan/port_linux/monotonic_clock.h>
 #include <auvplan/port_linux/periodic_runner.h>
@@ -57,15 +59,21 @@ constexpr const char* kUsage =
     "                         (default 1000)\n"
     "  --stale-ms N           position age that reports input_stale (default 2000)\n"
     "  --idle                 ignore the scenario's start/goal; wait for CAN\n"
+    "  --epoch-file FILE      persisted boot counter for the Heartbeat Epoch\n"
+    "                         (+1 per start; default: a random Epoch)\n"
     "  --verbose              debug log\n"
     "  --help                 this text\n"
     "\n"
-    "Exit: 0 after SIGINT/SIGTERM; 1 bad arguments; 2 CAN interface or OS error;\n"
+    "On SIGINT/SIGTERM a plan being published is sent to its end first (at\n"
+    "most 1 s), then the node exits.\n"
+    "Exit: 0 after SIGINT/SIGTERM; 1 bad arguments; 2 CAN interface, boot\n"
+    "counter or OS error;\n"
     "3 invalid scenario; 4 planner memory.\n";
 
 struct Options {
   std::string can;
   std::string scenario;
+  std::string epoch_file;  // empty: random Epoch
   std::uint32_t tick_ms = 10;
   node::NodeConfig node;
   bool idle = false;
@@ -132,6 +140,10 @@ int parse(int argc, char** argv, Options& o) {
     } else if (a == "--stale-ms") {
       if (!number("--stale-ms", 1, 3600000, n)) return kExitUsage;
       o.node.stale_timeout_ns = std::uint64_t{n} * 1000000ULL;
+    } else if (a == "--epoch-file") {
+      const char* v = value("--epoch-file");
+      if (v == nullptr) return kExitUsage;
+      o.epoch_file = v;
     } else if (a == "--idle") {
       o.idle = true;
     } else if (a == "--verbose") {
@@ -149,7 +161,7 @@ int parse(int argc, char** argv, Options& o) {
 }
 
 template <int kDim, bool kLattice>
-int run(const cli::Scenario& s, const Options& o) {
+int run(const cli::Scenario& s, Options o) {
   using Planner = GridPlanner<kDim, CostModel<kDim>, kLattice>;
   using Node = node::PlannerNode<Planner>;
 
@@ -195,6 +207,15 @@ int run(const cli::Scenario& s, const Options& o) {
     std::fprintf(stderr, "auvplan-node: can interface '%s': %s\n", o.can.c_str(), bs.message());
     return kExitSystem;
   }
+  // The Epoch of this run (docs/node.md "Restarts"): taken before the first
+  // Heartbeat, after the CAN checks, so that a start that fails early does
+  // not use up a boot count.
+  const port_linux::Status es =
+      port_linux::boot_epoch(o.epoch_file.empty() ? nullptr : o.epoch_file.c_str(), o.node.epoch);
+  if (!es.ok()) {
+    std::fprintf(stderr, "auvplan-node: %s\n", es.message());
+    return kExitSystem;
+  }
   port_linux::MonotonicClock clock;
   port_linux::StderrLog log(o.verbose ? hal::LogLevel::kDebug : hal::LogLevel::kInfo);
   auto node = std::make_unique<Node>(bus, clock, log, *planner, o.node);
@@ -221,14 +242,27 @@ int run(const cli::Scenario& s, const Options& o) {
   }
   std::fprintf(stderr,
                "auvplan-node: %s on %s: %dD %s, %d x %d x %d cells, planner %zu KiB, tick %u ms, "
-               "%u expansions, %u rx / %u tx frames per tick\n",
+               "%u expansions, %u rx / %u tx frames per tick, epoch %u\n",
                s.file.c_str(), o.can.c_str(), kDim, kLattice ? "lattice" : "plain", s.dims.width,
                s.dims.height, s.dims.depth, bytes >> 10U, o.tick_ms, o.node.max_expansions_per_tick,
-               o.node.max_rx_frames_per_tick, o.node.max_tx_frames_per_tick);
+               o.node.max_rx_frames_per_tick, o.node.max_tx_frames_per_tick,
+               static_cast<unsigned>(o.node.epoch));
 
   // ---- run: no allocation from here on. tick() runs on the timer only
   // (port_linux::run_periodic, docs/node.md "The daemon").
   const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node] { node->tick(); });
+  // A stop in the middle of a publication: keep ticking (on the timer, at
+  // most 1 s) until the plan's last waypoint is out, so that a receiver is
+  // not left with a header and part of its waypoints.
+  const bool was_publishing = node->publishing();
+  const std::uint64_t drain_ticks = port_linux::drain_periodic(
+      loop, [&node] { node->tick(); }, [&node] { return node->publishing(); },
+      (1000U + o.tick_ms - 1U) / o.tick_ms);
+  if (was_publishing) {
+    std::fprintf(stderr, "auvplan-node: publication %s after %llu more ticks\n",
+                 node->publishing() ? "still unfinished" : "finished",
+                 static_cast<unsigned long long>(drain_ticks));
+  }
   const node::NodeStats& ns = node->stats();
   std::fprintf(stderr,
                "auvplan-node: stopped by signal %d: %u ticks (%llu missed), %u frames received, "

@@ -145,6 +145,7 @@ struct HeartbeatMsg {
   std::uint32_t uptime_s = 0;
   std::uint16_t plan_id = 0;
   std::uint8_t counter = 0;
+  std::uint8_t epoch = 0;  ///< 0..15: the node process's run (NodeConfig::epoch)
 };
 
 struct PlanHeaderMsg {

@@ -117,7 +117,7 @@ inline constexpr SignalSpec kCurrentMeasurementCounter{60U, 4U, false, 1.0, 0.0,
 inline constexpr std::uint32_t kHeartbeatId = 0x18A00020U;
 inline constexpr std::uint8_t kHeartbeatDlc = 8U;
 /// Bits covered by a signal; every other bit is reserved and must be 0.
-inline constexpr std::uint64_t kHeartbeatUsedBits = 0xF0FFFFFFFFFFFF0FULL;
+inline constexpr std::uint64_t kHeartbeatUsedBits = 0xF0FFFFFFFFFFFFFFULL;
 /// Planner state; see the value table.
 inline constexpr SignalSpec kHeartbeatState{0U, 4U, false, 1.0, 0.0, 0LL, 7LL};
 inline constexpr std::int64_t kHeartbeatStateIdle = 0;
@@ -128,6 +128,11 @@ inline constexpr std::int64_t kHeartbeatStateCapacityExceeded = 4;
 inline constexpr std::int64_t kHeartbeatStateStartBlocked = 5;
 inline constexpr std::int64_t kHeartbeatStateGoalBlocked = 6;
 inline constexpr std::int64_t kHeartbeatStateInputStale = 7;
+/// Run of the node process: fixed for one run, different after a restart (boot counter mod 16, or
+/// random). A new Epoch starts a new PlanId sequence (the first plan of a run has PlanId 1); the
+/// node sends a Heartbeat before any plan frame of a run, so a receiver that drops its plan in
+/// assembly on an Epoch change never mixes two runs.
+inline constexpr SignalSpec kHeartbeatEpoch{4U, 4U, false, 1.0, 0.0, 0LL, 15LL};
 /// Seconds since the node started. [s]
 inline constexpr SignalSpec kHeartbeatUptimeS{8U, 32U, false, 1.0, 0.0, 0LL, 4294967295LL};
 /// Id of the most recently published plan (0 before the first).

@@ -46,6 +46,10 @@ struct NodeConfig {
   std::uint64_t stale_timeout_ns = 2000000000ULL;  ///< newest position older: input_stale
   std::uint64_t status_period_ns = 1000000000ULL;  ///< Heartbeat + Diagnostics period
   bool start_on_goal = true;                       ///< a Goal frame also acts as Command start
+  /// Heartbeat Epoch (0..15; higher bits ignored): the run of the node
+  /// process, from the port (docs/node.md "Restarts"). The PlanId sequence
+  /// of every run starts at 1; the Epoch tells a receiver which run it is.
+  std::uint8_t epoch = 0;
   /// A current measurement whose every component is within this of the value
   /// in force (m/s) changes nothing.
   double current_deadband_m_s = 0.02;

@@ -40,6 +40,12 @@ class EventLoop {
   /// empty Wakeup. Once a stop was seen, later calls report stop at once.
   [[nodiscard]] Wakeup wait(int timeout_ms = -1);
 
+  /// Blocks until the next tick period elapses (the timer only: neither the
+  /// CAN socket nor the signals are watched, so it also blocks after a stop,
+  /// unlike wait()). false if there is no timer or poll/read fails; EINTR is
+  /// retried. For the bounded drain after a stop (drain_periodic). O(1).
+  [[nodiscard]] bool wait_tick();
+
   /// Ticks lost to overruns so far (sum of ticks - 1 over all wakeups).
   [[nodiscard]] std::uint64_t missed_ticks() const { return missed_ticks_; }
 

@@ -41,4 +41,20 @@ RunSummary run_periodic(Loop& loop, Task&& task) {
   }
 }
 
+/// After run_periodic() returned on a stop: calls `task()` once per tick
+/// period (Loop: `bool wait_tick()`, blocking) while `busy()` is true, at
+/// most max_ticks times, so that work in flight (a plan half published)
+/// ends before the process does. Returns the ticks run; stops early when
+/// wait_tick() fails. Worst case max_ticks periods. No allocation.
+template <class Loop, class Task, class Busy>
+std::uint64_t drain_periodic(Loop& loop, Task&& task, Busy&& busy, std::uint64_t max_ticks) {
+  std::uint64_t n = 0;
+  while (n < max_ticks && busy()) {
+    if (!loop.wait_tick()) break;
+    task();
+    ++n;
+  }
+  return n;
+}
+
 }  // namespace auvplan::port_linux
