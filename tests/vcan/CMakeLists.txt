@@ -34,5 +34,18 @@ auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
 # per-tick budget, every send refused with ENOBUFS (tc qdisc), a tbf
 # trickle, controller error frames (bus-off). Checked from candump -L,
 # /proc/PID/status and /proc/PID/stat by node_faults_check.py.
+# The same VM run ends with the restart scenario (SIGKILL and SIGTERM in the
+# middle of a publication, node_restart_check.py). Its verdict is the CTest
+# vcan_node_restart, which reads the faults run's console log (no second
+# boot): a fixture, so `ctest -R restart` runs vcan_node_faults first.
 auvplan_vcan_test(vcan_node_faults auvplan-node node_faults_inside.sh
   ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_scenario.json)
+if(TEST vcan_node_faults)
+  set(_faults_console ${CMAKE_CURRENT_BINARY_DIR}/vcan_node_faults.console.log)
+  set_tests_properties(vcan_node_faults PROPERTIES FIXTURES_SETUP vcan_faults_vm
+    ENVIRONMENT AUVPLAN_VCAN_CONSOLE_COPY=${_faults_console})
+  add_test(NAME vcan_node_restart
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/console_verdict.sh ${_faults_console} node_restart_check)
+  set_tests_properties(vcan_node_restart PROPERTIES LABELS "vcan" FIXTURES_REQUIRED vcan_faults_vm
+    TIMEOUT 10)
+endif()

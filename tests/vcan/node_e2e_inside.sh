@@ -1,5 +1,5 @@
 #!/bin/bash
-# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME]
+# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME [SOAK_SECONDS]]
 #
 # Runs inside the vcan VM (tests/vcan/run_in_qemu.sh) or on any Linux box
 # with a CAN interface up. Starts auvplan-node on IFNAME with the scenario,
@@ -7,7 +7,9 @@
 # vehicle positions at 2 Hz, malformed frames, an obstacle report on the
 # current path), runs a python-can client round trip, stops the node with
 # SIGINT, and checks the log with node_e2e_check.py (plans, waypoints,
-# avoidance, heartbeat rate, malformed count, obstacle-to-plan latency).
+# avoidance, heartbeat rate, malformed count, obstacle-to-plan latency);
+# then a soak of SOAK_SECONDS (default 20) under a cangen flood, checked by
+# node_soak_check.py (RSS flat, counters moving, plans coming).
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
@@ -89,4 +91,54 @@ fi
 "$python" "$here/node_e2e_check.py" "$dbc" "$scenario" "$work/main.log" \
   --goal "$goal" --vehicle "$vehicle" --obstacle "$obstacle" --malformed "$malformed" ||
   fail "checker"
+
+# ---- soak (node_soak_check.py): a fresh node under a cangen flood for
+# SOAK_S seconds (4th argument; default 20 in CI, 600 by hand: docs/
+# vcan_testing.md), the Goal switched every 1.5 s so that plans keep coming.
+# VmRSS/RssAnon sampled once a second from /proc (shell builtins only).
+soak_s="${4:-20}"
+soak_dump="$work/soak_candump.log"
+soak_log="$work/soak_node.log"
+soak_mem="$work/soak_mem.txt"
+vcan_show "auvplan-node stderr (soak)" "$soak_log"
+vcan_show "soak memory samples" "$soak_mem"
+vcan_note "soak: ${soak_s}s under a cangen flood"
+need_cmds cangen timeout
+candump_start "$ifname,18A00020:1FFFFFF0,18A00013:1FFFFFFF,18DA0F00:1FFFFF00" "$soak_dump"
+"$bin" --can "$ifname" --scenario "$scenario" --tick-ms 10 --stale-ms 3600000 >"$soak_log" 2>&1 &
+node_pid=$!
+vcan_track "$node_pid"
+wait_for "$soak_log" "node: plan 1," 300 "$node_pid" || fail "soak: no first plan"
+for args in "-e -I 18A00012 -L 8 -D 0E00002083040A04" "-e -I 18A00010 -L r -D r" \
+  "-e -I 18A00011 -L r -D r" "-e -I i -L r -D r" "-I r -L r -D r"; do
+  # shellcheck disable=SC2086  # word splitting of the cangen options is meant
+  timeout "$soak_s" cangen "$ifname" $args -g 2 &
+  vcan_track "$!"
+done
+goals=(12484000000000 11282000000000)  # (18,18,4), (17,10,2); the counter nibble follows
+t_end=$(($(date +%s) + soak_s))
+k=0
+next_mem=0
+while [ "$(date +%s)" -lt "$t_end" ]; do
+  cansend "$ifname" "$(printf "18A00013#%s%X0" "${goals[$((k % 2))]}" $((k % 16)))" || fail "soak: cansend"
+  k=$((k + 1))
+  kill -0 "$node_pid" 2>/dev/null || fail "soak: auvplan-node died"
+  if [ "$SECONDS" -ge "$next_mem" ]; then
+    next_mem=$((SECONDS + 1))
+    line="t=$SECONDS"
+    while read -r key value _; do
+      case "$key" in VmRSS: | RssAnon: | VmHWM:) line="$line ${key%:}=$value" ;; esac
+    done <"/proc/$node_pid/status"
+    echo "$line" >>"$soak_mem"
+  fi
+  sleep 1.5
+done
+sleep 1  # the flood ends with its timeouts
+node_rc=0
+stop_pid "$node_pid" INT || node_rc=$?
+[ "$node_rc" = 0 ] || fail "soak: auvplan-node exited with $node_rc after SIGINT"
+sleep 0.2
+stop_pid "$dump_pid"
+grep 'stopped by signal' "$soak_log"
+"$python" "$here/node_soak_check.py" "$dbc" "$soak_dump" "$soak_mem" "$soak_s" || fail "soak checker"
 pass

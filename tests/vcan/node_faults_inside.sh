@@ -14,7 +14,10 @@
 #      node gets ENOBUFS while the test can still talk to it; then a tbf
 #      (8 kbit/s) in that band: a plan published through a trickle;
 #   3. controller error frames: error-passive, bus-off (its restart frame
-#      lost: the port's probe ends it), a late restarted, active.
+#      lost: the port's probe ends it), a late restarted, active;
+#   4. restart: SIGKILL in the middle of a publication, a new process with
+#      the same boot counter, SIGTERM in the middle of a publication
+#      (node_restart_check.py, the CTest vcan_node_restart).
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
@@ -238,4 +241,75 @@ echo "--- auvplan-node stderr (run 2)"
 cat "$nodelog2"
 fact script_ms $((($(date +%s%N) - t_start) / 1000000))
 "$python" "$here/node_faults_check.py" "$dbc" "$scenario" "$dump" "$facts" || fail "checker"
+
+# ---- run 3: killed and restarted (node_restart_check.py; CTest vcan_node_restart)
+# A node (--idle, a boot counter file) plans the scenario's goal through a
+# 1 kbit/s trickle and is killed with SIGKILL in the middle
+# of that publication; a second node with the same counter file must come
+# back idle with a new Epoch, plan again (PlanId 1) on the next
+# position/Goal, and finish a plan it is publishing when SIGTERM comes.
+dump3="$work/candump3.log"
+nodelog3="$work/node3.log"
+nodelog4="$work/node4.log"
+epochf="$work/boot_count"
+vcan_show "auvplan-node stderr (run 3, killed)" "$nodelog3"
+vcan_show "auvplan-node stderr (run 4, restarted)" "$nodelog4"
+vcan_show "candump -L $ifname (runs 3, 4)" "$dump3" 60
+restart_args=("${node_args[@]}" --idle --epoch-file "$epochf" --drain-ms 8000)
+position_goal() {  # VehiclePosition (2,5,2), then Goal (37,5,2): the Goal starts planning
+  send 18A00011#0214200000000000
+  send 18A00013#2514200000000000
+}
+candump_start "$ifname,18A00020:1FFFFFF0,18DA0F00:1FFFFF00" "$dump3"
+block_node_tx tbf rate 1kbit burst 200 latency 1ms
+marker 0C
+"$bin" "${restart_args[@]}" >"$nodelog3" 2>&1 &
+node_pid=$!
+vcan_track "$node_pid"
+wait_for "$nodelog3" "epoch 1$" 100 "$node_pid" || fail "run 3: no 'epoch 1' in the start-up line"
+sleep 0.3
+position_goal
+wait_plan "$nodelog3" 1 200 "run 3 plan 1"
+sleep 0.6  # about 9 of its frames are out
+kill -KILL "$node_pid"
+wait "$node_pid" 2>/dev/null
+vcan_untrack "$node_pid"
+marker 0D
+unfilter
+unblock
+sleep 0.3
+marker 0E
+"$bin" "${restart_args[@]}" >"$nodelog4" 2>&1 &
+node_pid=$!
+vcan_track "$node_pid"
+wait_for "$nodelog4" "epoch 2$" 100 "$node_pid" || fail "run 4: no 'epoch 2' in the start-up line"
+sleep 1.2  # idle heartbeats
+marker 0F
+position_goal
+wait_plan "$nodelog4" 1 200 "run 4 plan 1"
+sleep 0.3
+# SIGTERM while a replan goes out through a 2 kbit/s trickle (a plan of 65
+# waypoints takes a few seconds; --drain-ms 8000 leaves room for TCG)
+block_node_tx tbf rate 2kbit burst 200 latency 1ms
+marker 10
+send 18A00010#0400000000000000  # replan: the whole plan again, PlanId 2
+wait_plan "$nodelog4" 2 100 "run 4 replan"
+sleep 0.3
+rc=0
+kill -TERM "$node_pid"
+marker 11
+wait "$node_pid" || rc=$?
+vcan_untrack "$node_pid"
+[ "$rc" = 0 ] || fail "auvplan-node (run 4) exited with $rc after SIGTERM"
+grep -q "publication finished after" "$nodelog4" || fail "run 4: no 'publication finished' after SIGTERM"
+unfilter
+unblock
+marker 12
+sleep 0.2
+stop_pid "$dump_pid"
+echo "--- auvplan-node stderr (run 3, killed)"
+cat "$nodelog3"
+echo "--- auvplan-node stderr (run 4, restarted)"
+cat "$nodelog4"
+"$python" "$here/node_restart_check.py" "$dbc" "$scenario" "$dump3" || fail "restart checker"
 pass

@@ -13,6 +13,9 @@
 #   AUVPLAN_VCAN_TIMEOUT     seconds before QEMU is killed (default 300)
 #   AUVPLAN_VCAN_ACCEL       QEMU -accel value(s), e.g. "tcg" (default: kvm if
 #                            usable, else tcg)
+#   AUVPLAN_VCAN_CONSOLE_COPY  copy the console log to this file at the end
+#                            (removed at the start), for tests that read a
+#                            part of a VM run's output (vcan_node_restart)
 set -euo pipefail
 
 die() {
@@ -187,6 +190,8 @@ for i in "${!hidden_roots[@]}"; do
 done
 [ -z "$shares" ] || echo "run_in_qemu: also exporting $shares (hidden under the guest's own /tmp, /run)" >&2
 
+console_copy="${AUVPLAN_VCAN_CONSOLE_COPY:-}"
+[ -z "$console_copy" ] || rm -f "$console_copy"
 echo "run_in_qemu: booting $(basename "$vmlinuz") ($accel), job $job" >&2
 start=$(date +%s)
 set +e
@@ -199,6 +204,7 @@ timeout -k 10 "$timeout_s" qemu-system-x86_64 "${accel_args[@]}" -m 512 -nograph
 qemu_rc=${PIPESTATUS[0]}
 set -e
 elapsed=$(($(date +%s) - start))
+[ -z "$console_copy" ] || tr -d '\r' <"$log" >"$console_copy" || die "cannot write $console_copy"
 
 verdict=$(tr -d '\r' <"$log" | sed -n "s/^VCAN-TEST-RESULT: \([A-Z]*\) nonce=$nonce\$/\1/p" | tail -n1)
 case "$verdict" in

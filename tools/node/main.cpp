@@ -3,7 +3,7 @@
 // Loads the map and cost parameters from a scenario file, then runs
 // PlannerNode::tick() once per tick period (timerfd; not on CAN data) until
 // SIGINT or SIGTERM; a plan half published then is finished first (at most
-// 1 s more). Allocates at start-up only (scenario, planner arena).
+// --drain-ms, default 1 s, more). Allocates at start-up only (scenario, planner arena).
 #include <net/if.h>
 
 #include <cerrno>
@@ -61,11 +61,13 @@ constexpr const char* kUsage =
     "  --idle                 ignore the scenario's start/goal; wait for CAN\n"
     "  --epoch-file FILE      persisted boot counter for the Heartbeat Epoch\n"
     "                         (+1 per start; default: a random Epoch)\n"
+    "  --drain-ms N           after SIGINT/SIGTERM, time to finish a plan being\n"
+    "                         published (default 1000; 0: exit at once)\n"
     "  --verbose              debug log\n"
     "  --help                 this text\n"
     "\n"
     "On SIGINT/SIGTERM a plan being published is sent to its end first (at\n"
-    "most 1 s), then the node exits.\n"
+    "most --drain-ms), then the node exits.\n"
     "Exit: 0 after SIGINT/SIGTERM; 1 bad arguments; 2 CAN interface, boot\n"
     "counter or OS error;\n"
     "3 invalid scenario; 4 planner memory.\n";
@@ -75,6 +77,7 @@ struct Options {
   std::string scenario;
   std::string epoch_file;  // empty: random Epoch
   std::uint32_t tick_ms = 10;
+  std::uint32_t drain_ms = 1000;
   node::NodeConfig node;
   bool idle = false;
   bool verbose = false;
@@ -144,6 +147,8 @@ int parse(int argc, char** argv, Options& o) {
       const char* v = value("--epoch-file");
       if (v == nullptr) return kExitUsage;
       o.epoch_file = v;
+    } else if (a == "--drain-ms") {
+      if (!number("--drain-ms", 0, 600000, o.drain_ms)) return kExitUsage;
     } else if (a == "--idle") {
       o.idle = true;
     } else if (a == "--verbose") {
@@ -252,12 +257,12 @@ int run(const cli::Scenario& s, Options o) {
   // (port_linux::run_periodic, docs/node.md "The daemon").
   const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node] { node->tick(); });
   // A stop in the middle of a publication: keep ticking (on the timer, at
-  // most 1 s) until the plan's last waypoint is out, so that a receiver is
+  // most --drain-ms) until the plan's last waypoint is out, so that a receiver is
   // not left with a header and part of its waypoints.
   const bool was_publishing = node->publishing();
   const std::uint64_t drain_ticks = port_linux::drain_periodic(
       loop, [&node] { node->tick(); }, [&node] { return node->publishing(); },
-      (1000U + o.tick_ms - 1U) / o.tick_ms);
+      (std::uint64_t{o.drain_ms} + o.tick_ms - 1U) / o.tick_ms);
   if (was_publishing) {
     std::fprintf(stderr, "auvplan-node: publication %s after %llu more ticks\n",
                  node->publishing() ? "still unfinished" : "finished",

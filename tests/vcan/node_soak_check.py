@@ -1,0 +1,127 @@
+#!/usr/bin/env python3
+"""Checks the soak part of node_e2e_inside.sh: the node's frames
+(0x18A00020-2F) and the Goal frames from candump -L, and the memory samples
+(one line a second: "t=S VmRSS=kB RssAnon=kB VmHWM=kB").
+
+- RSS flat: RssAnon grows by at most RSS_ANON_MAX_GROWTH_KB and VmRSS by at
+  most VM_RSS_MAX_GROWTH_KB from the first sample to any later one;
+- no counter stuck: in every WINDOW_S window the Heartbeat UptimeS and the
+  DiagnosticsRx FramesReceived and FramesMalformed and DiagnosticsPlanner
+  Expansions go up, and every rolling counter of the node steps +1 mod 16;
+- plans keep coming: a complete PlanHeader + waypoints in every WINDOW_S
+  window, the last Goal's plan among them.
+Prints the samples, counters and plan count. Exit 0 when every check passes.
+
+usage: node_soak_check.py DBC CANDUMP_LOG MEM_SAMPLES SOAK_SECONDS
+"""
+import os
+import sys
+
+sys.dont_write_bytecode = True
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import node_e2e_check as e2e  # noqa: E402  (parse_dbc, decode, read_log)
+
+RSS_ANON_MAX_GROWTH_KB = 16   # 4 pages: no allocation after start-up
+VM_RSS_MAX_GROWTH_KB = 256    # VmRSS also counts file pages (code first run late)
+WINDOW_S = 5.0
+COUNTED = {"Heartbeat": ["UptimeS"], "DiagnosticsRx": ["FramesReceived", "FramesMalformed"],
+           "DiagnosticsPlanner": ["Expansions"]}
+
+
+def main():
+    dbc, log, mem_path, soak_s = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+    messages = e2e.parse_dbc(dbc)
+    frames = e2e.read_log(log)
+    failures = []
+
+    def check(ok, msg):
+        if not ok:
+            failures.append(msg)
+            print(f"node_soak_check: FAIL: {msg}")
+        return ok
+
+    series = {k: [] for k in COUNTED}
+    counters = {}
+    plans, cur = [], None
+    goals = []
+    for t, fid, ext, data in frames:
+        if not ext:
+            continue
+        if fid == 0x18A00013:
+            goals.append(t)
+            continue
+        if not 0x18A00020 <= fid <= 0x18A0002F:
+            continue
+        dec = e2e.decode(messages, fid, data)
+        if not check(dec is not None, f"undecodable node frame {fid:08X}#{data.hex()}"):
+            continue
+        name, s = dec
+        counters.setdefault(name, []).append(s["Counter"])
+        if name in series:
+            series[name].append((t, s))
+        if name == "PlanHeader":
+            cur = {"id": s["PlanId"], "count": s["WaypointCount"], "t": t, "n": 0}
+            plans.append(cur)
+        elif name == "Waypoint" and cur is not None:
+            if s["PlanIdLow"] == cur["id"] & 0xFF and s["Sequence"] == cur["n"]:
+                cur["n"] += 1
+                cur["t_end"] = t
+    if not check(frames and series["Heartbeat"], "no heartbeats in the soak log"):
+        return 1
+    t0 = series["Heartbeat"][0][0]
+    t1 = series["Heartbeat"][-1][0]
+    check(t1 - t0 >= soak_s - 2, f"heartbeats span {t1 - t0:.1f} s of a {soak_s:.0f} s soak")
+
+    for name, vals in counters.items():
+        bad = sum(1 for a, b in zip(vals, vals[1:]) if (b - a) % 16 != 1)
+        check(bad == 0, f"{name}: rolling counter not +1 mod 16 at {bad} of {len(vals) - 1} steps")
+    # every window of WINDOW_S: each counted signal went up
+    w = t0
+    windows = 0
+    while w + WINDOW_S <= t1 + 1e-6:
+        windows += 1
+        for name, sigs in COUNTED.items():
+            inside = [s for t, s in series[name] if w <= t <= w + WINDOW_S]
+            for sig in sigs:
+                vals = [s[sig] for s in inside]
+                check(len(vals) >= 2 and vals[-1] != vals[0],
+                      f"{name}.{sig} stuck in [{w - t0:.1f}, {w - t0 + WINDOW_S:.1f}] s: {vals}")
+        done = [p for p in plans if p["n"] == p["count"] and w <= p.get("t_end", -1) <= w + WINDOW_S]
+        check(bool(done), f"no complete plan in [{w - t0:.1f}, {w - t0 + WINDOW_S:.1f}] s")
+        w += WINDOW_S
+    check(windows >= 1, "soak shorter than one window")
+    complete = [p for p in plans if p["n"] == p["count"] and p["count"] > 0]
+    if goals:
+        check(any(p["t"] > goals[-1] for p in complete), "no complete plan after the last Goal")
+
+    samples = []
+    with open(mem_path, encoding="ascii") as f:
+        for line in f:
+            kv = dict(x.split("=", 1) for x in line.split())
+            samples.append({k: int(v) for k, v in kv.items()})
+    if check(len(samples) >= max(2, int(soak_s / 1.5) - 2), f"{len(samples)} memory samples"):
+        first = samples[0]
+        for key, bound in (("RssAnon", RSS_ANON_MAX_GROWTH_KB), ("VmRSS", VM_RSS_MAX_GROWTH_KB)):
+            top = max(s[key] for s in samples)
+            check(top - first[key] <= bound,
+                  f"{key} grew from {first[key]} kB to {top} kB (bound +{bound} kB)")
+        step = max(1, len(samples) // 10)
+        print("node_soak_check: memory (t s: VmRSS/RssAnon kB): " + ", ".join(
+            f"{s['t']}: {s['VmRSS']}/{s['RssAnon']}" for s in samples[::step] + [samples[-1]]))
+    last = {name: series[name][-1][1] for name in series if series[name]}
+    firsts = {name: series[name][0][1] for name in series if series[name]}
+    print(f"node_soak_check: {t1 - t0:.1f} s, {len(complete)} complete plans of {len(plans)} headers, "
+          f"{len(goals)} goals, {windows} windows of {WINDOW_S:.0f} s")
+    for name, sigs in COUNTED.items():
+        if name in last:
+            print(f"node_soak_check: {name}: " + ", ".join(
+                f"{sig} {firsts[name][sig]} -> {last[name][sig]}" for sig in sigs))
+    if failures:
+        print(f"node_soak_check: verdict FAIL ({len(failures)} problems)")
+        return 1
+    print("node_soak_check: verdict PASS")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
