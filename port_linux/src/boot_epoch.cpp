@@ -12,12 +12,12 @@ namespace auvplan::port_linux {
 
 namespace boot_epoch_detail {
 
-// "boot counter PATH: STEP: strerror (errno N)"; the message is cut at
-// Status::kMaxMessage.
+// "boot counter: STEP: strerror (errno N): PATH" (the reason first: the
+// message is cut at Status::kMaxMessage, a long path at its end).
 Status io_error(const char* path, const char* step, int err) {
   char buf[96];
   const char* reason = strerror_r(err, buf, sizeof buf);
-  return Status::error("boot counter %s: %s: %s (errno %d)", path, step, reason, err);
+  return Status::error("boot counter: %s: %s (errno %d): %s", step, reason, err, path);
 }
 
 // Reads the whole (small) file; n = bytes read. 1: missing file.
@@ -65,7 +65,7 @@ bool parse_counter(const char* buf, std::size_t n, std::uint32_t& out) {
 Status write_counter(const char* path, std::uint32_t value) {
   char tmp[512];
   if (std::snprintf(tmp, sizeof tmp, "%s.tmp", path) >= static_cast<int>(sizeof tmp)) {
-    return Status::error("boot counter %s: path too long", path);
+    return Status::error("boot counter: path too long: %s", path);
   }
   const int fd = ::open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) return io_error(tmp, "create", errno);
@@ -109,7 +109,7 @@ Status boot_epoch(const char* counter_path, std::uint8_t& epoch) {
   if (rc < 0) return st;
   std::uint32_t count = 0;
   if (rc == 0 && !d::parse_counter(buf, n, count)) {
-    return Status::error("boot counter %s: not one decimal number below 2^32", counter_path);
+    return Status::error("boot counter: not one decimal number below 2^32: %s", counter_path);
   }
   const std::uint32_t next = count + 1U;  // wraps at 2^32
   st = d::write_counter(counter_path, next);

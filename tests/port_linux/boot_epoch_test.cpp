@@ -81,6 +81,27 @@ TEST(BootEpoch, BadCounterFileNamesTheFileAndKeepsIt) {
   rmdir(dir.c_str());
 }
 
+TEST(BootEpoch, UnreadableOrUnwritablePathsFailNamingTheFile) {
+  const std::string dir = boot_epoch_test_dir();
+  std::uint8_t e = 7;
+  // a directory: open succeeds, read fails (EISDIR)
+  Status st = boot_epoch(dir.c_str(), e);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(std::string(st.message()).find("read"), std::string::npos) << st.message();
+  EXPECT_NE(std::string(st.message()).find(dir), std::string::npos) << st.message();
+  // a path too long for the temporary's name (its folder does not exist)
+  const std::string longp = dir + "/" + std::string(250, 'x') + "/" + std::string(250, 'y');
+  st = boot_epoch(longp.c_str(), e);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(std::string(st.message()).find("too long"), std::string::npos) << st.message();
+  // a name too long for the file system
+  st = boot_epoch((dir + "/" + std::string(300, 'z')).c_str(), e);
+  EXPECT_FALSE(st.ok());
+  EXPECT_NE(std::string(st.message()).find("open"), std::string::npos) << st.message();
+  EXPECT_EQ(e, 7U);
+  rmdir(dir.c_str());
+}
+
 TEST(BootEpoch, RandomEpochIsFourBitsAndVaries) {
   unsigned seen = 0;
   for (int i = 0; i < 400; ++i) {

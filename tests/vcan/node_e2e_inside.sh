@@ -95,7 +95,7 @@ fi
 # ---- soak (node_soak_check.py): a fresh node under a cangen flood for
 # SOAK_S seconds (4th argument; default 20 in CI, 600 by hand: docs/
 # vcan_testing.md), the Goal switched every 1.5 s so that plans keep coming.
-# VmRSS/RssAnon sampled once a second from /proc (shell builtins only).
+# VmRSS/RssAnon sampled from /proc at each Goal switch (shell builtins only).
 soak_s="${4:-20}"
 soak_dump="$work/soak_candump.log"
 soak_log="$work/soak_node.log"

@@ -294,7 +294,6 @@ block_node_tx tbf rate 2kbit burst 200 latency 1ms
 marker 10
 send 18A00010#0400000000000000  # replan: the whole plan again, PlanId 2
 wait_plan "$nodelog4" 2 100 "run 4 replan"
-sleep 0.3
 rc=0
 kill -TERM "$node_pid"
 marker 11

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Checks the soak part of node_e2e_inside.sh: the node's frames
 (0x18A00020-2F) and the Goal frames from candump -L, and the memory samples
-(one line a second: "t=S VmRSS=kB RssAnon=kB VmHWM=kB").
+(one line per Goal switch: "t=S VmRSS=kB RssAnon=kB VmHWM=kB").
 
 - RSS flat: RssAnon grows by at most RSS_ANON_MAX_GROWTH_KB and VmRSS by at
   most VM_RSS_MAX_GROWTH_KB from the first sample to any later one;
@@ -99,7 +99,8 @@ def main():
         for line in f:
             kv = dict(x.split("=", 1) for x in line.split())
             samples.append({k: int(v) for k, v in kv.items()})
-    if check(len(samples) >= max(2, int(soak_s / 1.5) - 2), f"{len(samples)} memory samples"):
+    # one sample per Goal switch (1.5 s, longer when TCG is slow)
+    if check(len(samples) >= max(2, int(soak_s / 4)), f"{len(samples)} memory samples in {soak_s:.0f} s"):
         first = samples[0]
         for key, bound in (("RssAnon", RSS_ANON_MAX_GROWTH_KB), ("VmRSS", VM_RSS_MAX_GROWTH_KB)):
             top = max(s[key] for s in samples)
