@@ -12,13 +12,13 @@ namespace auvplan::cli {
 
 /// `auvplan plot SCENARIO -o out.png|out.svg [--size WxH] [--dpi N]`.
 int plot_command(const std::vector<std::string>& args);
-/// `auvplan export SCENARIO (--vtk out.vtk | --json-map out.json)`.
+/// `auvplan export SCENARIO (--vtk out.vtk | --json-map out.json | --mission FILE ...)`.
 int export_command(const std::vector<std::string>& args);
 /// `auvplan current import FILE.nc ... -o field.txt`.
 int current_command(const std::vector<std::string>& args);
 /// `auvplan movingai MAP SCEN [--json]`.
 int movingai_command(const std::vector<std::string>& args);
-/// `auvplan tune SCENARIO... --objective S1|S2|energy|weighted [--json]`.
+/// `auvplan tune SCENARIO... --objective S1|S2|S3|S3_moves|energy|weighted [--json]`.
 int tune_command(const std::vector<std::string>& args);
 
 }  // namespace auvplan::cli

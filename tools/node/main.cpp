@@ -255,14 +255,27 @@ int run(const cli::Scenario& s, Options o) {
 
   // ---- run: no allocation from here on. tick() runs on the timer only
   // (port_linux::run_periodic, docs/node.md "The daemon").
-  const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node] { node->tick(); });
+  // The node logs into the ring of `log`; its lines reach stderr here,
+  // after each tick, without blocking (port_linux/stderr_log.h).
+  log.drain();
+  const port_linux::RunSummary run = port_linux::run_periodic(loop, [&node, &log] {
+    node->tick();
+    log.drain();
+  });
   // A stop in the middle of a publication: keep ticking (on the timer, at
-  // most --drain-ms) until the plan's last waypoint is out, so that a receiver is
-  // not left with a header and part of its waypoints.
+  // most --drain-ms) until the plan's last waypoint is out, so that a
+  // receiver is not left with a header and part of its waypoints.
   const bool was_publishing = node->publishing();
   const std::uint64_t drain_ticks = port_linux::drain_periodic(
-      loop, [&node] { node->tick(); }, [&node] { return node->publishing(); },
+      loop,
+      [&node, &log] {
+        node->tick();
+        log.drain();
+      },
+      [&node] { return node->publishing(); },
       (std::uint64_t{o.drain_ms} + o.tick_ms - 1U) / o.tick_ms);
+  while (log.drain() > 0) {
+  }
   if (was_publishing) {
     std::fprintf(stderr, "auvplan-node: publication %s after %llu more ticks\n",
                  node->publishing() ? "still unfinished" : "finished",

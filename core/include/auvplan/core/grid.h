@@ -1,7 +1,7 @@
 // Occupancy grid stored as bits, with a one-cell border so that neighbour
 // access never needs a bounds check. The border is impassable but is not an
-// obstacle: it never enters the distance field (DESIGN section 5: "the
-// outside of the grid is not an obstacle").
+// obstacle: it never enters the distance field (the scenario contract:
+// the outside of the grid is not an obstacle; docs/scenarios.md).
 #pragma once
 
 #include <cstddef>
@@ -196,6 +196,24 @@ class Grid {
   /// Hot path: storage index in [0, storage_cells()).
   [[nodiscard]] bool blocked(std::uint32_t i) const noexcept {
     return ((bits_[i >> 3U] >> (i & 7U)) & 1U) != 0U;
+  }
+
+  /// Whether any of the storage cells [first, first + count) is blocked
+  /// (border cells count as blocked); first + count <= storage_cells().
+  /// O(count / 8 + 2) byte reads.
+  [[nodiscard]] bool any_blocked(std::uint32_t first, std::uint32_t count) const noexcept {
+    if (count == 0U) return false;
+    const std::uint32_t last = first + count - 1U;
+    std::uint32_t b = first >> 3U;
+    const std::uint32_t end = last >> 3U;
+    const auto lo_mask = static_cast<std::uint8_t>(0xFFU << (first & 7U));
+    const auto hi_mask = static_cast<std::uint8_t>(0xFFU >> (7U - (last & 7U)));
+    if (b == end) return (bits_[b] & lo_mask & hi_mask) != 0U;
+    if ((bits_[b] & lo_mask) != 0U) return true;
+    for (++b; b < end; ++b) {
+      if (bits_[b] != 0U) return true;
+    }
+    return (bits_[end] & hi_mask) != 0U;
   }
 
   /// Occupancy of the 3x3 (x3) block around storage cell i as one word: bit
