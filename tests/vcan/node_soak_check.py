@@ -75,8 +75,10 @@ def main():
     for name, vals in counters.items():
         bad = sum(1 for a, b in zip(vals, vals[1:]) if (b - a) % 16 != 1)
         check(bad == 0, f"{name}: rolling counter not +1 mod 16 at {bad} of {len(vals) - 1} steps")
-    # every window of WINDOW_S: each counted signal went up
-    w = t0
+    # every window of WINDOW_S from the first Goal (the soak's start; the
+    # node's start-up before it may take longer than a window under TCG):
+    # each counted signal went up
+    w = goals[0] if goals else t0
     windows = 0
     while w + WINDOW_S <= t1 + 1e-6:
         windows += 1
@@ -94,11 +96,14 @@ def main():
     if goals:
         check(any(p["t"] > goals[-1] for p in complete), "no complete plan after the last Goal")
 
-    samples = []
+    samples, partial = [], 0
     with open(mem_path, encoding="ascii") as f:
         for line in f:
-            kv = dict(x.split("=", 1) for x in line.split())
-            samples.append({k: int(v) for k, v in kv.items()})
+            kv = dict(x.split("=", 1) for x in line.split() if "=" in x)
+            if all(k in kv for k in ("t", "VmRSS", "RssAnon")):
+                samples.append({k: int(v) for k, v in kv.items()})
+            else:
+                partial += 1  # /proc read cut short (the node exiting, a signal)
     # one sample per Goal switch (1.5 s, longer when TCG is slow)
     if check(len(samples) >= max(2, int(soak_s / 4)), f"{len(samples)} memory samples in {soak_s:.0f} s"):
         first = samples[0]
@@ -109,6 +114,7 @@ def main():
         step = max(1, len(samples) // 10)
         print("node_soak_check: memory (t s: VmRSS/RssAnon kB): " + ", ".join(
             f"{s['t']}: {s['VmRSS']}/{s['RssAnon']}" for s in samples[::step] + [samples[-1]]))
+    check(partial <= 1, f"{partial} incomplete memory samples")
     last = {name: series[name][-1][1] for name in series if series[name]}
     firsts = {name: series[name][0][1] for name in series if series[name]}
     print(f"node_soak_check: {t1 - t0:.1f} s, {len(complete)} complete plans of {len(plans)} headers, "
