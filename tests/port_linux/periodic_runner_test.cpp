@@ -139,6 +139,20 @@ TEST(PeriodicRunner, DrainTicksWhileBusyAndNoLonger) {
             2U);
 }
 
+// No timer (never initialised, or tick period 0): wait_tick() fails at once
+// and the drain ends without a task call.
+TEST(PeriodicRunner, DrainWithoutTimerEndsAtOnce) {
+  EventLoop none;
+  EXPECT_FALSE(none.wait_tick());
+  EventLoop no_tick;
+  ASSERT_TRUE(no_tick.init(-1, 0).ok());
+  unsigned ticks = 0;
+  EXPECT_EQ(drain_periodic(
+                no_tick, [&ticks] { ++ticks; }, [] { return true; }, 5),
+            0U);
+  EXPECT_EQ(ticks, 0U);
+}
+
 // With the real EventLoop after a stop: wait() no longer blocks, wait_tick()
 // still waits one timer period per call.
 TEST(PeriodicRunner, DrainOnTheRealEventLoopWaitsForTheTimer) {
