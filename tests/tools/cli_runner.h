@@ -36,14 +36,28 @@ inline std::string quote(const std::string& s) {
   return q + "'";
 }
 
-/// A fresh scratch directory per test binary run.
-inline std::filesystem::path scratch_dir() {
-  static const std::filesystem::path dir = [] {
+/// A fresh scratch directory per test binary run, removed when the program
+/// ends (kept with AUVPLAN_KEEP_SCRATCH=1 set, to look at a failure).
+struct ScratchDir {
+  std::filesystem::path path;
+  bool made = false;
+  ScratchDir() {
     std::string tmpl = (std::filesystem::temp_directory_path() / "auvplan_cli_XXXXXX").string();
-    const char* made = mkdtemp(tmpl.data());
-    return std::filesystem::path(made != nullptr ? made : "/tmp");
-  }();
-  return dir;
+    made = mkdtemp(tmpl.data()) != nullptr;
+    path = made ? std::filesystem::path(tmpl) : std::filesystem::temp_directory_path();
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  ~ScratchDir() {
+    const char* keep = std::getenv("AUVPLAN_KEEP_SCRATCH");
+    if (!made || (keep != nullptr && *keep != '\0')) return;
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+inline std::filesystem::path scratch_dir() {
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 /// The binary under test: $AUVPLAN_TEST_CLI if set (the TSan stage of

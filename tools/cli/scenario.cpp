@@ -200,8 +200,10 @@ class Loader {
     throw ScenarioError(file_, field, reason);
   }
 
+  // An empty key is shown as "" (a fuzzed file had one: the error named no field).
   static std::string join(const std::string& parent, const std::string& key) {
-    return parent.empty() ? key : parent + "." + key;
+    const std::string shown = key.empty() ? std::string("\"\"") : key;
+    return parent.empty() ? shown : parent + "." + shown;
   }
 
   YAML::Node parse_file() {
