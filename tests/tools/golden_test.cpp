@@ -138,7 +138,7 @@ class MapAt {
     return "";
   }
 
-  // A waypoint segment (DESIGN section 9): every cell it crosses is free
+  // A waypoint segment (docs/scenarios.md, "Waypoints"): every cell it crosses is free
   // and, past its first cell, farther than r_min from every obstacle; the
   // cells it only touches are free unless corners may be cut. Brute force
   // over the segment's bounding box (tests/core/segment_reference.h).

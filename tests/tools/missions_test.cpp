@@ -1,4 +1,4 @@
-// Missions (DESIGN section 9) through the scenario library: sensor
+// Missions (docs/scenarios.md, "Sensor missions") through the scenario library: sensor
 // discovery on random maps (2D and 3D, every cost mode, both priors, narrow
 // and all-round fields of view) checked against the truth map and a plain
 // breadth-first reachability reference; on_path pop-ups; the paper's

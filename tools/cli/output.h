@@ -1,4 +1,4 @@
-// Rendering a RunResult: the JSON object other tools read (DESIGN section 5,
+// Rendering a RunResult: the JSON object other tools read (docs/scenarios.md,
 // docs/scenarios.md) and the human-readable summary. Host-only.
 #pragma once
 

@@ -1,4 +1,4 @@
-// Executing a scenario (DESIGN section 5): plan, follow the path one move at
+// Executing a scenario (docs/scenarios.md): plan, follow the path one move at
 // a time, apply events when their move count is reached, replan
 // incrementally, and record every plan with its metrics. Host-only.
 #pragma once
@@ -46,7 +46,7 @@ struct ReplanRecord {
   std::vector<Box> placed;       ///< on_path boxes placed at this move (after clipping)
 };
 
-/// Sensor missions (DESIGN section 9): totals over the initial plan and
+/// Sensor missions (docs/scenarios.md, "Sensor missions"): totals over the initial plan and
 /// every replan, and the same mission planned from scratch after every
 /// change (the repeated-search baseline). micros: CPU time of the thread
 /// spent telling each planner the learned cells and planning (the baseline:

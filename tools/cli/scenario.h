@@ -1,4 +1,4 @@
-// Scenario files (DESIGN section 5; schema and decisions: docs/scenarios.md):
+// Scenario files (schema and decisions: docs/scenarios.md):
 // load a YAML (or JSON) file and validate it completely into a plain
 // Scenario. Host-only: allocates and throws ScenarioError.
 #pragma once
@@ -54,7 +54,7 @@ struct Event {
   std::string field;                ///< "events[i]"
 };
 
-/// `sensor: {range: R, fov: DEG, prior: none | static}` (DESIGN section 9):
+/// `sensor: {range: R, fov: DEG, prior: none | static}` (docs/scenarios.md, "Sensor missions"):
 /// the map is the truth and the vehicle learns it as it moves.
 struct SensorSpec {
   bool enabled = false;

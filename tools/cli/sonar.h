@@ -1,4 +1,4 @@
-// The simulated sonar of sensor missions (DESIGN section 9), shared by
+// The simulated sonar of sensor missions (docs/scenarios.md, "Sensor missions"), shared by
 // `auvplan plan` (tools/cli/run.cpp) and `auvplan-sim` (tools/sim): which
 // cells a vehicle at a cell sees on the truth map. Header only, no
 // allocation; the callers own the maps.

@@ -1,6 +1,6 @@
 // The tool subcommands of `auvplan` (plots, VTK export, current import,
 // Moving AI check, tuner). Same contract as commands.h: each takes the
-// arguments after its name and returns the exit code (DESIGN section 5:
+// arguments after its name and returns the exit code (docs/scenarios.md:
 // 0 ok, 2 no path / not all matched, 3 invalid input, 4 capacity exceeded;
 // kExitUsage for a bad command line).
 #pragma once

@@ -198,7 +198,7 @@ int run(const cli::Scenario& s, Options o) {
     return kExitPlanner;
   }
   // A sensor mission with `prior: none` starts on an empty map: the
-  // obstacles are the truth that ObstacleReports reveal (DESIGN section 9).
+  // obstacles are the truth that ObstacleReports reveal (docs/scenarios.md, "Sensor missions").
   const bool prior = !s.sensor.enabled || s.sensor.prior_static;
   if (prior) {
     for (const cli::Box& b : s.obstacles) (void)planner->set_box(b.lo, b.hi, true);

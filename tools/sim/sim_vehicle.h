@@ -1,4 +1,4 @@
-// The simulated vehicle of auvplan-sim (DESIGN section 9, docs/sim.md):
+// The simulated vehicle of auvplan-sim (docs/sim.md):
 // kinematics in the scenario's current, plan following, a sonar on the
 // truth map and the mission checks. No CAN here: frames go in through
 // on_frame() and out through step(), so tests can drive it without a bus.

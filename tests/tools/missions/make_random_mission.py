@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes a random-obstacle mission scenario for `auvplan plan` (sensor
-discovery, DESIGN section 9): a W x H (x D) grid with the given obstacle
+discovery, docs/scenarios.md): a W x H (x D) grid with the given obstacle
 density, start and goal in opposite corners (kept free), and
 `sensor: {range: R, prior: none}`. 2D maps are written as a Moving AI .map
 next to the scenario; 3D obstacles as x-runs of boxes. Deterministic for a
