@@ -663,7 +663,7 @@ class Loader {
                std::to_string(t.size() - std::min(i, t.size())) + " present";
       for (std::size_t k = 0; k < count; ++k) {
         const auto b0 = static_cast<unsigned char>(t[i + k * bytes]);
-        pix[k] = bytes == 1 ? b0
+        pix[k] = bytes == 1 ? static_cast<std::uint16_t>(b0)
                             : static_cast<std::uint16_t>(
                                   (b0 << 8U) | static_cast<unsigned char>(t[i + k * bytes + 1]));
       }
