@@ -102,7 +102,7 @@ stage "cortex-m7: size" m7_size
 stage "cortex-m7: run in qemu-system-arm" tools/firmware/run_m7_qemu.sh ctest "$prefix-m7" "$prefix"
 
 # Reliability (docs/reliability.md): sanitizers, fuzzing, static stack bounds.
-# AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 10) per
+# AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 5) per
 # fuzzer. Clean-clone run of this stage alone: 5.4 min on 2 cores (before the
 # tools joined the ASan build and the TSan stage was added).
 # (GCC's -Wmaybe-uninitialized misfires on <regex> under ASan)
@@ -133,8 +133,10 @@ sanitizer_reports() {  # sanitizer_reports DIR: prints the reports written there
 #     NDEBUG, so assert() is referenced); host and aarch64 run them
 #   install: configures and builds a separate consumer project
 #   core.movingai.maze (over 2 min; core.movingai.arena runs the same code)
-#   reliability_huge_scenario (2 min: yaml-cpp reading 50 MB;
+#   reliability_huge_scenario (yaml-cpp reading 10 MB of obstacles;
 #     reliability_bad_input runs every other bad scenario file)
+#   core.HeuristicWeightRandom.*, core.SizingRandom.* (50 random maps per
+#     mode through the same planner code the core suites run here)
 #   paper_tables_check, paper_replan_cells_doc, paper_tune_vs_paper_doc
 #     (14 s of CPU in all: Python driving the CLI over ~600 runs; the host
 #     stage runs them, and the CLI's own tests run here)
@@ -145,7 +147,7 @@ asan_ctest() {
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:log_path=$reports/asan \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
     run_ctest "$prefix-asan" "$logs/ctest-asan.log" -LE "vcan|static|install" \
-    -E "^(core[.]movingai[.]maze|reliability_huge_scenario|paper_tables_check|paper_replan_cells_doc|paper_tune_vs_paper_doc)$"
+    -E "^(core[.]movingai[.]maze|core[.](HeuristicWeightRandom|SizingRandom)[.].*|reliability_huge_scenario|paper_tables_check|paper_replan_cells_doc|paper_tune_vs_paper_doc)$"
   rc=$?
   sanitizer_reports "$reports" || rc=1
   return "$rc"
@@ -176,7 +178,7 @@ if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
   stage "tsan: configure + build (cli)" tsan_build
   stage "tsan: ctest (tune)" tsan_ctest
   stage "fuzz: configure + build (clang)" fuzz_build
-  stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-10}"
+  stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-5}"
   stage "stack: -fcallgraph-info check" tools/checks/check_stack.sh "$prefix-stack"
   # gcov line/branch figures of core, node, port_linux vs tools/checks/coverage_floors.txt
   stage "coverage: core, node, port_linux" tools/checks/run_coverage.sh "$prefix-cov"

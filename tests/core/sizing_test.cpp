@@ -9,7 +9,6 @@
 
 #include <gtest/gtest.h>
 
-
 #include <auvplan/core/arena.h>
 #include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
