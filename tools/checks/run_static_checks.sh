@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Static checks, each failing the script on any finding:
 #   1. clang-format --dry-run --Werror on every C++ source of ours
-#   2. clang-tidy (.clang-tidy) on core/, node/, port_linux/ and tools/ sources,
+#   2. clang-tidy (.clang-tidy) on core/, node/, port_linux/ (and with --all tools/) sources,
 #      using the compile_commands.json of a host configuration (one entry
 #      per source file: not a unity build); tools/ without clang-analyzer
 #   3. cppcheck on the same sources
-# Usage: tools/checks/run_static_checks.sh [BUILD_DIR]   (default: build)
+# Usage: tools/checks/run_static_checks.sh [BUILD_DIR [--all]]   (default: build)
 # Check names and reasons for what is off: docs/static_checks.md
 set -uo pipefail
 
@@ -36,8 +36,13 @@ mapfile -t format_sources < <(for f in "${all_sources[@]}"; do
   head -n 3 "$f" | grep -qiE 'generated.*do not edit' || echo "$f"; done)
 # Translation units clang-tidy and cppcheck look at (headers come in through
 # them). tools/firmware is bare-metal: it is not in a host compile database.
+# CI (tools/run_tests.sh) checks the vehicle code: core, node, port_linux.
+# --all adds the host tools (tools/: about 3 more minutes on 2 cores); the
+# tools are checked in CI by -Werror warnings, ASan+UBSan, TSan, libFuzzer.
+scope='core|node|port_linux'
+[ "${2:-}" = --all ] && scope='core|node|port_linux|tools'
 mapfile -t units < <(printf '%s\n' "${all_sources[@]}" |
-    grep -E '^(core|node|port_linux|tools)/.*\.(cc|cpp)$' | grep -v '^tools/firmware/' |
+    grep -E "^($scope)/.*\.(cc|cpp)$" | grep -v '^tools/firmware/' |
     while read -r f; do grep -q "\"file\": \".*/$f\"" "$build/compile_commands.json" && echo "$f"; done)
 
 echo "== clang-format (${#format_sources[@]} files; $((${#all_sources[@]} - ${#format_sources[@]})) generated ones skipped)"
