@@ -58,7 +58,8 @@ stage() {  # stage NAME COMMAND...: run, time and record one stage
 
 # Unity builds (each target's sources compiled as one unit, 16 at a time):
 # GoogleTest, Eigen and the planner templates are parsed and instantiated
-# once per target instead of once per file; about half the compile time.
+# once per target instead of once per file (clean-clone host build 303 s
+# before, 247 s after, with more code in it; aarch64 172 -> 120 s).
 # Static checks read a separate, configure-only compile database with one
 # entry per file ($prefix-tidy).
 unity=(-DCMAKE_UNITY_BUILD=ON -DCMAKE_UNITY_BUILD_BATCH_SIZE=16)
