@@ -21,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include "owned_planner.h"
 #include "planner_checks.h"
 #include "reference_dijkstra.h"
 #include "test_rng.h"
@@ -47,17 +48,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaps = 50;
 constexpr int kChanges = 4;
 
-template <class P>
-struct Owned {
-  std::vector<std::uint8_t> memory;
-  Arena arena;
-  std::unique_ptr<P> p = std::make_unique<P>();
-  Status init(const PlannerConfig& cfg, const typename P::CostParams& params) {
-    memory.assign(P::bytes_required(cfg, params), 0);
-    arena = Arena(memory.data(), memory.size());
-    return p->init(arena, cfg, params);
-  }
-};
+using auvplan_test::Owned;  // owned_planner.h
 
 // Plain Dijkstra over the planner's search graph, from `start` to the
 // nearest goal state; kInf when none is reachable.

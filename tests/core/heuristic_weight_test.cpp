@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "owned_planner.h"
+
 #include <auvplan/core/arena.h>
 #include <auvplan/core/grid_planner.h>
 
@@ -24,17 +26,7 @@ using auvplan::Status;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-template <class P>
-struct Owned {
-  std::vector<std::uint8_t> memory;
-  Arena arena;
-  std::unique_ptr<P> p = std::make_unique<P>();
-  Status init(const PlannerConfig& cfg, const typename P::CostParams& params) {
-    memory.assign(P::bytes_required(cfg, params), 0);
-    arena = Arena(memory.data(), memory.size());
-    return p->init(arena, cfg, params);
-  }
-};
+using auvplan_test::Owned;  // owned_planner.h
 
 // A larger weight expands fewer vertices on an open map (the point of it).
 TEST(HeuristicWeight, FewerExpansionsOnAnOpenMap) {

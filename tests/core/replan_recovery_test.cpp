@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "owned_planner.h"
 #include "test_rng.h"
 
 #include <auvplan/core/arena.h>
@@ -30,17 +31,7 @@ using auvplan::PlannerConfig;
 using auvplan::Status;
 using auvplan_test::Rng;
 
-template <class P>
-struct Owned {
-  std::vector<std::uint8_t> memory;
-  Arena arena;
-  std::unique_ptr<P> p = std::make_unique<P>();
-  Status init(const PlannerConfig& cfg, const typename P::CostParams& params) {
-    memory.assign(P::bytes_required(cfg, params), 0);
-    arena = Arena(memory.data(), memory.size());
-    return p->init(arena, cfg, params);
-  }
-};
+using auvplan_test::Owned;  // owned_planner.h
 
 // A fresh planner on `src`'s map, start (and heading) and goal.
 template <class P>

@@ -223,7 +223,7 @@ class DistanceField {
         if (b == kPullBucket) {
           pull(e, changed);
         } else if (code_[e] != kFarCode && bucket_of(code_[e] >> 8U) == b) {
-          offer(e, changed);  // else stale: a later entry holds its new value
+          offer(e, changed);  // else stale: a later entry carries the cell's current code
         }
         ++used;
       } else {
