@@ -61,6 +61,9 @@ struct NodeConfig {
   /// waypoint_span path cells that a straight segment reaches (segment_clear:
   /// free cells, corner rule, outside r_min) up to the first blocked sight
   /// line. A plan with more waypoints than the node holds goes out as cells.
+  /// Worst case per new plan: cells x waypoint_span^2 / 2 segment-cell
+  /// visits (about cells x span on open water), charged to the tick budget
+  /// but done in the one tick that publishes (not sliced across ticks).
   bool publish_waypoints = false;
   std::uint32_t waypoint_span = 16;  ///< path cells scanned per waypoint, >= 2
 };
