@@ -13,6 +13,10 @@ endif()
 option(AUVPLAN_BARE_METAL "Build only core/node and the bare-metal example" OFF)
 option(AUVPLAN_BUILD_TESTS "Build the unit tests" ON)
 option(AUVPLAN_BUILD_TOOLS "Build the host tools" ON)
+# The measuring programs no test runs (auvplan-core-bench, auvplan-profile-plan,
+# auvplan-distance-field-bench, auvplan-node-tick-bench): the sanitizer and
+# coverage builds in CI leave them out (auvplan-bench stays: bench_quick).
+option(AUVPLAN_BUILD_BENCH "Build the benchmark and profiling programs" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/tools/cmake)
 include(AuvplanWarnings)

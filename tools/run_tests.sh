@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite, as CI runs it (.ci/run):
 #   1. host build (Release) and its CTest suite
-#   2. static checks (clang-format, clang-tidy, cppcheck)
+#   2. static checks (clang-format, clang-tidy, cppcheck), beside the host ctest
 #   3. aarch64 cross build, unit tests under qemu-user (labels vcan and heavy excluded)
 #   4. Cortex-M7 bare-metal build, code size and static RAM
 #   5. reliability (docs/reliability.md): the unit tests (core, node, port,
@@ -89,9 +89,25 @@ static_checks() {  # compile database of the host configuration, one entry per s
   tools/checks/run_static_checks.sh "$prefix-tidy"
 }
 
+# The static checks run beside the host ctest, at a lower priority: the
+# QEMU vcan VMs in that suite run one at a time on one core (224 s of its
+# 232 s in the last clean-clone run), so the second core idles for half of it.
+static_in_background() {  # output to a log, printed when it is waited for
+  renice -n 10 "$BASHPID" >/dev/null 2>&1
+  static_checks >"$logs/static-checks.log" 2>&1
+}
+static_wait() {
+  local rc=0
+  wait "$static_pid" || rc=$?
+  cat "$logs/static-checks.log"
+  return "$rc"
+}
+
 stage "host: configure + build" configure_build "$prefix"
+static_in_background &
+static_pid=$!
 stage "host: ctest" run_ctest "$prefix" "$logs/ctest-host.log"
-stage "static checks" static_checks
+stage "static checks (beside ctest)" static_wait
 stage "aarch64: configure + build" configure_build "$prefix-aarch64" \
   -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/aarch64-linux-gnu.cmake -DAUVPLAN_BUILD_TOOLS=OFF
 stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE "vcan|heavy"
@@ -112,9 +128,9 @@ tsan_flags="-fsanitize=thread -fno-sanitize-recover=all -fno-omit-frame-pointer"
 fuzz_flags="-g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer"
 # -O1: a third of -O3's compile time, and what the sanitizer docs advise
 san_build_flags=(-DCMAKE_CXX_FLAGS_RELEASE=-O1 -DCMAKE_C_FLAGS_RELEASE=-O1)
-fuzz_build() {  # clang; only the libFuzzer binaries (and the libraries they need)
+fuzz_build() {  # clang; only the libFuzzer binaries (and the libraries they need), -O1, unity
   CC=clang CXX=clang++ cmake -S . -B "$prefix-fuzz" -DCMAKE_BUILD_TYPE=Release -DAUVPLAN_FUZZ=ON \
-    "${launcher[@]}" \
+    "${launcher[@]}" "${unity[@]}" "${san_build_flags[@]}" \
     "-DCMAKE_CXX_FLAGS=$fuzz_flags" "-DCMAKE_C_FLAGS=$fuzz_flags" &&
     cmake --build "$prefix-fuzz" -j "$jobs" --target fuzzers
 }
@@ -174,7 +190,8 @@ tsan_ctest() {
 }
 if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
   stage "asan+ubsan: configure + build" configure_build "$prefix-asan" "${san_build_flags[@]}" \
-    "-DCMAKE_CXX_FLAGS=$asan_flags" "-DCMAKE_C_FLAGS=$asan_flags" -DAUVPLAN_SOAK_TICKS=200000
+    "-DCMAKE_CXX_FLAGS=$asan_flags" "-DCMAKE_C_FLAGS=$asan_flags" -DAUVPLAN_SOAK_TICKS=200000 \
+    -DAUVPLAN_BUILD_BENCH=OFF
   stage "asan+ubsan: ctest" asan_ctest
   stage "tsan: configure + build (cli)" tsan_build
   stage "tsan: ctest (tune)" tsan_ctest

@@ -14,6 +14,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -251,6 +252,80 @@ TEST(Missions, SensorNeverEntersTruthObstaclesAndArrivesWhenReachable) {
   EXPECT_GT(arrived, 60);
   EXPECT_GT(unreachable, 0) << "no unreachable instance: the no_path side is untested";
   EXPECT_GT(replanned, 60);
+}
+
+// The run's timeline (what `plot --animate` draws), checked against the
+// world it came from and the run's own records on random sensor missions:
+// the truth replays to the world's map, the planner is told only true
+// states, each cell it learns was seen by then, the cells next to the
+// vehicle are seen at every move, the cells learned after each move add up
+// to that replan's `discovered`, and recording changes nothing in the run.
+TEST(Missions, TimelineAgreesWithTheWorldAndTheRun) {
+  Rng rng(11);
+  int learned_later = 0;
+  for (int instance = 0; instance < 40; ++instance) {
+    const int dim = instance % 2 == 0 ? 2 : 3;
+    World w = random_world(rng, dim);
+    std::ostringstream sensor;
+    const bool prior = rng.chance(0.3);
+    sensor << "{range: " << rng.range(2, 6) << ", fov: " << (rng.chance(0.5) ? 360 : 120)
+           << ", prior: " << (prior ? "static" : "none") << "}";
+    const std::string text = scenario_text(w, instance % 5, rng, sensor.str());
+    SCOPED_TRACE("instance " + std::to_string(instance) + "\n" + text.substr(0, 300));
+    const Scenario s = load_scenario_text(text, "timeline.yaml");
+    Timeline t;
+    const RunResult r = run_scenario(s, &t);
+    const RunResult plain = run_scenario(s);
+    ASSERT_EQ(r.executed.path, plain.executed.path);
+    ASSERT_EQ(r.replans.size(), plain.replans.size());
+    const std::size_t n = w.blocked.size();
+    ASSERT_EQ(t.seen_at.size(), n);
+
+    std::vector<std::uint8_t> truth(n, 0);
+    for (const Timeline::Change& c : t.truth) {
+      EXPECT_EQ(c.move, 0);  // no events: the truth is the map from the start
+      truth[c.cell] = c.blocked ? 1U : 0U;
+    }
+    EXPECT_EQ(truth, w.blocked);
+
+    std::vector<std::uint8_t> known(n, 0);
+    std::map<std::int64_t, std::int64_t> learned_at;  // move -> cells told
+    std::int64_t last = 0;
+    for (const Timeline::Change& c : t.known) {
+      ASSERT_LT(c.cell, n);
+      EXPECT_GE(c.move, last);  // in order
+      last = c.move;
+      EXPECT_EQ(c.blocked, w.blocked[c.cell] != 0U) << "told a false state of cell " << c.cell;
+      EXPECT_NE(known[c.cell], c.blocked ? 1U : 0U) << "told twice";
+      known[c.cell] = c.blocked ? 1U : 0U;
+      const bool from_prior = prior && c.move == 0 && c.blocked;
+      if (!from_prior) {
+        EXPECT_GE(t.seen_at[c.cell], 0);
+        EXPECT_LE(t.seen_at[c.cell], c.move);
+      }
+      ++learned_at[c.move];
+    }
+    for (const ReplanRecord& rp : r.replans) {
+      EXPECT_EQ(learned_at[rp.after_moves], rp.discovered) << "after move " << rp.after_moves;
+      if (rp.after_moves > 0) ++learned_later;
+    }
+    const std::vector<Cell>& e = r.executed.path;
+    for (std::size_t m = 0; m < e.size(); ++m) {
+      if (m > 0 && m + 1 == e.size() && e[m] == w.goal) break;  // no look round at the goal
+      for (int dz = -1; dz <= 1; ++dz) {
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Cell q{e[m].x + dx, e[m].y + dy, e[m].z + (dim == 3 ? dz : 0)};
+            if (!w.inside(q)) continue;
+            EXPECT_GE(t.seen_at[w.at(q)], 0);
+            EXPECT_LE(t.seen_at[w.at(q)], static_cast<std::int32_t>(m))
+                << "neighbour of the vehicle at move " << m << " not seen";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(learned_later, 20);
 }
 
 // Path-relative pop-ups on random open maps: the placed box stays in the

@@ -348,10 +348,100 @@ TEST(Plot, Png3dAndSvgSize) {
   EXPECT_NE(s.find("</svg>"), std::string::npos);
 }
 
+std::uint16_t le16(const std::string& s, std::size_t at) {
+  return static_cast<std::uint16_t>(static_cast<unsigned char>(s[at]) |
+                                    (static_cast<unsigned char>(s[at + 1]) << 8U));
+}
+
+// Image descriptors in a GIF (its block structure walked, not searched for
+// a byte); -1 when the file is not a well-formed GIF.
+int gif_frames(const std::string& g) {
+  if (g.size() < 13 || (g.substr(0, 6) != "GIF89a" && g.substr(0, 6) != "GIF87a")) return -1;
+  std::size_t at = 13;
+  const auto flags = static_cast<unsigned char>(g[10]);
+  if ((flags & 0x80U) != 0U) at += 3U * (1U << ((flags & 7U) + 1U));
+  auto skip_sub_blocks = [&]() {
+    while (at < g.size()) {
+      const auto len = static_cast<unsigned char>(g[at++]);
+      if (len == 0) return true;
+      at += len;
+    }
+    return false;
+  };
+  int frames = 0;
+  while (at < g.size()) {
+    const auto tag = static_cast<unsigned char>(g[at++]);
+    if (tag == 0x3B) return frames;  // trailer
+    if (tag == 0x21) {               // extension: label, sub-blocks
+      ++at;
+      if (!skip_sub_blocks()) return -1;
+    } else if (tag == 0x2C) {  // image: descriptor, local table, LZW size, data
+      if (at + 9 > g.size()) return -1;
+      const auto f = static_cast<unsigned char>(g[at + 8]);
+      at += 9;
+      if ((f & 0x80U) != 0U) at += 3U * (1U << ((f & 7U) + 1U));
+      ++at;
+      if (!skip_sub_blocks()) return -1;
+      ++frames;
+    } else {
+      return -1;
+    }
+  }
+  return -1;
+}
+
+// `plot --animate` / `--frames` on a small sensor mission: a GIF of the
+// requested size with one frame per --every moves plus the last, and the
+// same number of PNG frames.
+TEST(Plot, AnimateMissionGifAndFrames) {
+  if (!have_matplotlib()) GTEST_SKIP() << "SKIPPED: python3-matplotlib not installed";
+  if (std::system("/usr/bin/python3 -c 'import PIL' >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "SKIPPED: python3-pil not installed";
+  const fs::path sc = scratch("mission.yaml");
+  write_text(sc,
+             "grid: {size: [14, 10]}\nstart: [0, 0]\ngoal: [13, 9]\n"
+             "sensor: {range: 3, prior: none}\n"
+             "obstacles:\n  - box: [[4, 0], [5, 7]]\n  - box: [[9, 3], [10, 9]]\n");
+  const Outcome plan = run_cli({"plan", sc.string(), "--json"});
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  const json j = json::parse(plan.out);
+  const auto moves = static_cast<int>(j["executed"]["path"].size()) - 1;
+  ASSERT_GT(moves, 12);
+  ASSERT_FALSE(j["replans"].empty());  // the walls are discovered on the way
+  const int every = 5;
+  const int expected = moves / every + 1 + (moves % every != 0 ? 1 : 0);
+
+  const fs::path gif = scratch("mission.gif");
+  const fs::path dir = scratch("mission_frames");
+  const Outcome o =
+      run_cli({"plot", sc.string(), "--animate", gif.string(), "--frames", dir.string(), "--every",
+               std::to_string(every), "--size", "320x240", "--dpi", "80"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string g = read_text(gif);
+  EXPECT_EQ(le16(g, 6), 320U);
+  EXPECT_EQ(le16(g, 8), 240U);
+  EXPECT_EQ(gif_frames(g), expected);
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string p = read_text(e.path());
+    ASSERT_GT(p.size(), 24U);
+    EXPECT_EQ(p.substr(1, 3), "PNG");
+    EXPECT_EQ(be32(p, 16), 320U);
+    EXPECT_EQ(be32(p, 20), 240U);
+    ++pngs;
+  }
+  EXPECT_EQ(pngs, expected);
+  EXPECT_FALSE(fs::exists(scratch(".mission.gif.part.gif")));
+}
+
 TEST(Plot, Errors) {
   const fs::path sc = fs::path(AUVPLAN_SOURCE_DIR) / "tools" / "scenarios" / "example_2d.yaml";
-  EXPECT_EQ(run_cli({"plot", sc.string()}).code, 1);                 // no -o
-  EXPECT_EQ(run_cli({"plot", sc.string(), "-o", "x.gif"}).code, 1);  // format
+  EXPECT_EQ(run_cli({"plot", sc.string()}).code, 1);                        // no -o
+  EXPECT_EQ(run_cli({"plot", sc.string(), "--animate", "x.png"}).code, 1);  // not a GIF
+  EXPECT_EQ(run_cli({"plot", sc.string(), "--frames", "d", "--every", "-1"}).code, 1);
+  EXPECT_EQ(run_cli({"plot", sc.string(), "--frames", "d", "--fps", "0"}).code, 1);
+  EXPECT_EQ(run_cli({"plot", sc.string(), "--frames", sc.string()}).code, 3);  // a file
+  EXPECT_EQ(run_cli({"plot", sc.string(), "-o", "x.gif"}).code, 1);            // format
   EXPECT_EQ(run_cli({"plot", sc.string(), "-o", "x.png", "--size", "9"}).code, 1);
   EXPECT_EQ(run_cli({"plot", "/nonexistent.yaml", "-o", scratch("n.png").string()}).code, 3);
 }

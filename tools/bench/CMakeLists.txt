@@ -15,6 +15,10 @@ add_executable(auvplan-bench main.cpp)
 target_link_libraries(auvplan-bench PRIVATE auvplan_bench auvplan_port_linux)
 auvplan_warnings(auvplan-bench)
 
+if(NOT AUVPLAN_BUILD_BENCH)
+  return()  # the programs below are for measuring by hand; no test runs them
+endif()
+
 # auvplan-profile-plan: one first plan + one replan, for callgrind and perf.
 add_executable(auvplan-profile-plan profile_plan.cpp)
 target_link_libraries(auvplan-profile-plan PRIVATE auvplan::core auvplan_port_linux)

@@ -25,4 +25,5 @@ target_link_libraries(auvplan_scenario PRIVATE Threads::Threads)
 set_source_files_properties(cmd_plot.cpp PROPERTIES COMPILE_DEFINITIONS
   "AUVPLAN_PLOT_SCRIPT_DEFAULT=\"${PROJECT_SOURCE_DIR}/tools/plot/auvplan_plot.py\"")
 install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plot/auvplan_plot.py
+                 ${PROJECT_SOURCE_DIR}/tools/plot/auvplan_animate.py
   DESTINATION ${CMAKE_INSTALL_DATADIR}/auvplan)

@@ -235,7 +235,8 @@ std::string paths_file_for(const std::string& grid_file) {
 
 namespace auvplan::cli {
 
-bool load_and_run(const std::string& file, Scenario& s, RunResult& r, int& code) {
+bool load_and_run(const std::string& file, Scenario& s, RunResult& r, int& code,
+                  Timeline* timeline) {
   try {
     s = load_scenario(file);
   } catch (const ScenarioError& e) {
@@ -244,7 +245,7 @@ bool load_and_run(const std::string& file, Scenario& s, RunResult& r, int& code)
     return false;
   }
   try {
-    r = run_scenario(s);
+    r = run_scenario(s, timeline);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "%s: out of memory for the planner\n", file.c_str());
     code = exit_code(RunStatus::kCapacityExceeded);

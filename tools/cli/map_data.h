@@ -62,6 +62,7 @@ namespace auvplan::cli {
 /// `plan` does. Returns false (with the exit code in `code`) when there is
 /// nothing to draw: invalid input (3) or capacity refused before a run (4).
 /// A run that ends in no_path still returns true, with code 2.
-bool load_and_run(const std::string& file, Scenario& s, RunResult& r, int& code);
+bool load_and_run(const std::string& file, Scenario& s, RunResult& r, int& code,
+                  Timeline* timeline = nullptr);
 
 }  // namespace auvplan::cli

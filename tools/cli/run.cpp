@@ -48,7 +48,8 @@ class Runner {
   using M = Moves<kDim>;
   using Clock = std::chrono::steady_clock;
 
-  explicit Runner(const Scenario& s) : s_(s), sensing_(s.sensor.enabled) {}
+  Runner(const Scenario& s, Timeline* timeline)
+      : s_(s), sensing_(s.sensor.enabled), timeline_(timeline) {}
 
   /// One attempt with `cfg`; false when a capacity ran out (the caller may
   /// retry with more room), r then holds the failure.
@@ -83,6 +84,12 @@ class Runner {
                               static_cast<std::size_t>(s_.dims.depth);
     truth_.assign(cells, 0);
     known_.assign(cells, 0);
+    move_ = 0;
+    if (timeline_ != nullptr) {
+      *timeline_ = Timeline{};
+      told_.assign(cells, 0);
+      if (sensing_) timeline_->seen_at.assign(cells, -1);
+    }
 
     // the planners know the static map unless the sensor has no prior
     const bool tell_static = !sensing_ || s_.sensor.prior_static;
@@ -174,6 +181,7 @@ class Runner {
       vehicle = next;
       ++pos;
       ++moves;
+      move_ = moves;
       r.executed.path.push_back(vehicle);
       if (vehicle == s_.goal) break;
 
@@ -280,10 +288,15 @@ class Runner {
   }
 
   void paint(const Box& b, bool blocked) {
+    const auto v = static_cast<std::uint8_t>(blocked ? 1U : 0U);
     for (std::int32_t z = b.lo.z; z <= b.hi.z; ++z) {
       for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y) {
-        for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x)
-          truth_[local(Cell{x, y, z})] = blocked ? 1U : 0U;
+        for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x) {
+          const std::size_t i = local(Cell{x, y, z});
+          if (timeline_ != nullptr && truth_[i] != v)
+            timeline_->truth.push_back({move_, static_cast<std::uint32_t>(i), blocked});
+          truth_[i] = v;
+        }
       }
     }
   }
@@ -292,7 +305,23 @@ class Runner {
     for (Planner* p : {planner_, baseline_}) {
       if (p != nullptr && !core_ok(r, p->set_box(b.lo, b.hi, blocked), b.field)) return false;
     }
+    if (timeline_ != nullptr) {
+      for (std::int32_t z = b.lo.z; z <= b.hi.z; ++z) {
+        for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y) {
+          for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x) told(Cell{x, y, z}, blocked);
+        }
+      }
+    }
     return true;
+  }
+
+  // Timeline: the planner was told cell c's state.
+  void told(const Cell& c, bool blocked) {
+    const std::size_t i = local(c);
+    const auto v = static_cast<std::uint8_t>(blocked ? 1U : 0U);
+    if (told_[i] == v) return;
+    told_[i] = v;
+    timeline_->known.push_back({move_, static_cast<std::uint32_t>(i), blocked});
   }
 
   // The vehicle at `v` (arrived with move `heading`) looks around: every
@@ -316,6 +345,15 @@ class Runner {
           changes_.push_back(q);
           ++learned;
         });
+    if (timeline_ != nullptr) {
+      for (const Cell& q : changes_) told(q, truth_[local(q)] != 0U);
+      std::vector<std::int32_t>& seen = timeline_->seen_at;
+      sonar_scan(
+          planner_->grid().dims(), kDim, s_.sensor, v, dir,
+          [&](const Cell& q) { return seen[local(q)] < 0; },
+          [&](const Cell& q) { return truth_[local(q)] != 0U; },
+          [&](const Cell& q) { seen[local(q)] = static_cast<std::int32_t>(move_); });
+    }
     // tell both planners, each timed (part of their planning work)
     for (int k = 0; k < 2; ++k) {
       Planner* p = k == 0 ? planner_ : baseline_;
@@ -504,6 +542,10 @@ class Runner {
 
   const Scenario& s_;
   const bool sensing_;
+  Timeline* timeline_;              ///< recorded when not null
+  std::int64_t move_ = 0;           ///< moves made so far
+  std::vector<std::uint8_t> told_;  ///< timeline: what the planner was told
+
   std::vector<std::uint8_t> memory_[2];
   std::unique_ptr<Planner> planners_[2];
   Planner* planner_ = nullptr;
@@ -517,9 +559,9 @@ class Runner {
 };
 
 template <int kDim, bool kLattice>
-RunResult run_with(const Scenario& s) {
+RunResult run_with(const Scenario& s, Timeline* timeline) {
   using Planner = typename Runner<kDim, kLattice>::Planner;
-  Runner<kDim, kLattice> runner(s);
+  Runner<kDim, kLattice> runner(s, timeline);
   RunResult r;
   PlannerConfig cfg;
   cfg.dims = s.dims;
@@ -535,10 +577,10 @@ RunResult run_with(const Scenario& s) {
 
 }  // namespace
 
-RunResult run_scenario(const Scenario& s) {
+RunResult run_scenario(const Scenario& s, Timeline* timeline) {
   const bool lattice = s.params.turn_mode == TurnMode::kLattice && s.params.k > 0.0;
-  if (s.dim == 2) return lattice ? run_with<2, true>(s) : run_with<2, false>(s);
-  return lattice ? run_with<3, true>(s) : run_with<3, false>(s);
+  if (s.dim == 2) return lattice ? run_with<2, true>(s, timeline) : run_with<2, false>(s, timeline);
+  return lattice ? run_with<3, true>(s, timeline) : run_with<3, false>(s, timeline);
 }
 
 }  // namespace auvplan::cli

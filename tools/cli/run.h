@@ -80,8 +80,27 @@ struct RunResult {
 /// The CLI refuses planner memory beyond this (exit 4, capacity_exceeded).
 constexpr std::size_t kMaxArenaBytes = std::size_t{4} << 30U;
 
+/// The run move by move, for `auvplan plot --animate` / `--frames`: every
+/// change of the true map and of the map the planner was told, each with
+/// the number of moves made when it happened (0: before the first plan),
+/// in order; both start from an all-free map. Cells are x + W (y + H z).
+struct Timeline {
+  struct Change {
+    std::int64_t move = 0;
+    std::uint32_t cell = 0;
+    bool blocked = false;
+  };
+  std::vector<Change> truth;
+  std::vector<Change> known;
+  /// Sensor missions: per cell, the move at which the sonar first saw it
+  /// (-1: never); empty otherwise.
+  std::vector<std::int32_t> seen_at;
+};
+
 /// Runs the scenario to the goal or to the first failure. Never throws for
-/// planning outcomes (std::bad_alloc aside).
-RunResult run_scenario(const Scenario& s);
+/// planning outcomes (std::bad_alloc aside). With `timeline`, also records
+/// it (one entry per changed cell: O(cells changed) memory, and for sensor
+/// missions one more sonar scan per move).
+RunResult run_scenario(const Scenario& s, Timeline* timeline = nullptr);
 
 }  // namespace auvplan::cli

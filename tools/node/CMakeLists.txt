@@ -1,10 +1,12 @@
 # auvplan-node: the planner node on SocketCAN (port_linux), configured from
 # a scenario file (auvplan_scenario, tools/cli). auvplan-node-tick-bench:
 # PlannerNode::tick() times under full traffic (figures in docs/node.md).
-add_executable(auvplan-node-tick-bench node_tick_bench.cpp)
-# auvplan::panic comes from the Linux port.
-target_link_libraries(auvplan-node-tick-bench PRIVATE auvplan_node auvplan_port_linux)
-auvplan_warnings(auvplan-node-tick-bench)
+if(AUVPLAN_BUILD_BENCH)
+  add_executable(auvplan-node-tick-bench node_tick_bench.cpp)
+  # auvplan::panic comes from the Linux port.
+  target_link_libraries(auvplan-node-tick-bench PRIVATE auvplan_node auvplan_port_linux)
+  auvplan_warnings(auvplan-node-tick-bench)
+endif()
 
 if(NOT TARGET auvplan_scenario)
   message(STATUS "auvplan_scenario (tools/cli) not available: auvplan-node is not built")
