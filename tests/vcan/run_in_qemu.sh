@@ -195,9 +195,11 @@ console_copy="${AUVPLAN_VCAN_CONSOLE_COPY:-}"
 echo "run_in_qemu: booting $(basename "$vmlinuz") ($accel), job $job" >&2
 start=$(date +%s)
 set +e
+# no_timer_check: under TCG on a loaded host the kernel's IO-APIC timer
+# check can fail ("IO-APIC + timer doesn't work") and panic at boot.
 timeout -k 10 "$timeout_s" qemu-system-x86_64 "${accel_args[@]}" -m 512 -nographic -no-reboot \
   -nic none -kernel "$vmlinuz" -initrd "$initrd" \
-  -append "console=ttyS0 panic=-1 quiet auvplan_job=$job auvplan_nonce=$nonce auvplan_timeout=$inner_timeout${shares:+ auvplan_shares=$shares}" \
+  -append "console=ttyS0 panic=-1 quiet no_timer_check auvplan_job=$job auvplan_nonce=$nonce auvplan_timeout=$inner_timeout${shares:+ auvplan_shares=$shares}" \
   -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
   "${share_args[@]}" \
   </dev/null 2>&1 | tee "$log"
