@@ -208,6 +208,7 @@ std::uint64_t run_planner(const Problem& p, const Outcome& change, double& cost)
   std::vector<std::uint8_t> memory(auvplan::GridPlanner<2>::bytes_required(cfg));
   Arena arena(memory.data(), memory.size());
   auto planner = std::make_unique<auvplan::GridPlanner<2>>();
+  cfg.replan_restart_ratio = 0.0;  // the repair itself, never given up
   EXPECT_EQ(planner->init(arena, cfg), Status::kOk);
   for (std::int32_t y = 0; y < p.dims.height; ++y) {
     for (std::int32_t x = 0; x < p.dims.width; ++x) {
@@ -419,6 +420,188 @@ TEST(ReplanBound, RandomMaps) {
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     check(random_map(100U + seed, 160, seed % 2U == 0U ? 0.2 : 0.05, seed % 3U == 0U));
   }
+}
+
+// A replan that gives up: PlannerConfig::replan_restart_ratio. The same
+// change through the public planner, driven by step(n) with budget n
+// (0xFFFFFFFF: one step), with the given ratio.
+struct RestartRun {
+  std::string error;
+  double cost = 0.0;
+  std::uint64_t fresh_work = 0;   // Stats::fresh_plan_work after the first plan
+  std::uint64_t work = 0;         // units the replan's steps were charged
+  std::uint64_t raise_units = 0;  // raise work in the replan
+  std::uint32_t restarts = 0;     // Stats::repair_restarts in the replan
+  std::uint32_t steps = 0;
+  std::uint32_t max_step_work = 0;
+  std::uint64_t fresh_after = 0;  // work of a plan from scratch of the changed map
+};
+
+RestartRun run_restart(const Problem& p, const Outcome& change, double ratio, std::uint32_t n) {
+  RestartRun r;
+  using P = auvplan::GridPlanner<2>;
+  auvplan::PlannerConfig cfg;
+  cfg.dims = p.dims;
+  cfg.corner_cutting = p.corner_cutting;
+  cfg.queue_capacity = P::states_for(cfg);  // no overflow recovery in the way
+  cfg.replan_restart_ratio = ratio;
+  std::vector<std::uint8_t> memory(P::bytes_required(cfg));
+  Arena arena(memory.data(), memory.size());
+  auto planner = std::make_unique<P>();
+  if (planner->init(arena, cfg) != Status::kOk) {
+    r.error = "init failed";
+    return r;
+  }
+  for (std::int32_t y = 0; y < p.dims.height; ++y) {
+    for (std::int32_t x = 0; x < p.dims.width; ++x) {
+      if (blocked_at(p, Cell{x, y, 0})) (void)planner->set_blocked(Cell{x, y, 0}, true);
+    }
+  }
+  (void)planner->set_goal(p.goal);
+  (void)planner->set_start(p.start);
+  if (planner->plan() != Status::kOk) {
+    r.error = "no first plan";
+    return r;
+  }
+  r.fresh_work = planner->stats().fresh_plan_work;
+  (void)planner->set_start(change.new_start);
+  (void)planner->set_box(change.box_lo, change.box_hi, true);
+  const std::uint64_t raise0 = planner->stats().search.raise_units;
+  const std::uint32_t restarts0 = planner->stats().repair_restarts;
+  Status st = Status::kInProgress;
+  // every step does at least one unit of work, and a replan is far below
+  // 64 x states units: a bound on the loop
+  const std::uint64_t max_steps = 64ULL * P::states_for(cfg) / (n < 64U ? n : 64U) + 16U;
+  while (st == Status::kInProgress && r.steps < max_steps) {
+    st = planner->step(n);
+    ++r.steps;
+    const std::uint32_t used = planner->stats().search.last_step_work;
+    r.work += used;
+    if (used > r.max_step_work) r.max_step_work = used;
+  }
+  if (st != Status::kOk && st != Status::kNoPath) {
+    r.error = std::string("replan: ") + auvplan::status_name(st);
+    return r;
+  }
+  r.cost = planner->start_cost();
+  r.raise_units = planner->stats().search.raise_units - raise0;
+  r.restarts = planner->stats().repair_restarts - restarts0;
+  (void)planner->set_goal(p.goal);  // from scratch on the changed map
+  st = planner->step(0xFFFFFFFFU);
+  r.fresh_after = planner->stats().search.last_step_work;
+  if (st != Status::kOk && st != Status::kNoPath) r.error = "fresh plan of the changed map failed";
+  return r;
+}
+
+// kDegree: the raise limit may be passed by the re-derivations of one raise.
+constexpr std::uint64_t kRaiseSlack = 8U + 1U;
+
+// The replan with restarts allowed (ratio 1) against the repair run to the
+// end (ratio 0): same cost as Dijkstra, raise work within the limit, and
+// the same answers in slices of n units with no step over its budget.
+void check_restart(const Problem& p, std::uint32_t& restarted, std::uint64_t& work_with,
+                   std::uint64_t& work_without) {
+  const Outcome o = run_counted(p);
+  ASSERT_EQ(o.error, "") << p.name;
+  const double ref = reference_cost(p, o);
+  const RestartRun keep = run_restart(p, o, 0.0, 0xFFFFFFFFU);
+  const RestartRun give_up = run_restart(p, o, 1.0, 0xFFFFFFFFU);
+  const RestartRun sliced = run_restart(p, o, 1.0, 97U);
+  for (const RestartRun* r : {&keep, &give_up, &sliced}) {
+    ASSERT_EQ(r->error, "") << p.name;
+    EXPECT_TRUE(auvplan_test::near_rel(r->cost, ref, 1e-9))
+        << p.name << ": replan cost " << r->cost << ", Dijkstra " << ref;
+  }
+  EXPECT_EQ(keep.restarts, 0U) << p.name;
+  EXPECT_LE(give_up.restarts, 1U) << p.name;
+  EXPECT_LE(give_up.raise_units, give_up.fresh_work + kRaiseSlack) << p.name;
+  // a repair that stays within the limit is not touched
+  if (keep.raise_units <= keep.fresh_work) {
+    EXPECT_EQ(give_up.restarts, 0U) << p.name;
+    EXPECT_EQ(give_up.work, keep.work) << p.name;
+  } else if (keep.raise_units > keep.fresh_work + kRaiseSlack) {
+    EXPECT_EQ(give_up.restarts, 1U) << p.name;
+  }
+  // in slices: the same decision, each step within its budget
+  EXPECT_EQ(sliced.restarts, give_up.restarts) << p.name;
+  EXPECT_LE(sliced.max_step_work, 97U) << p.name;
+  EXPECT_LE(sliced.raise_units, sliced.fresh_work + kRaiseSlack) << p.name;
+  if (std::getenv("AUVPLAN_TEST_VERBOSE") != nullptr) {
+    std::printf("%s: fresh %llu (after %llu), raise %llu, work %llu (restarts %u) against %llu\n",
+                p.name.c_str(), static_cast<unsigned long long>(keep.fresh_work),
+                static_cast<unsigned long long>(keep.fresh_after),
+                static_cast<unsigned long long>(keep.raise_units),
+                static_cast<unsigned long long>(give_up.work), give_up.restarts,
+                static_cast<unsigned long long>(keep.work));
+  }
+  restarted += give_up.restarts;
+  work_with += give_up.work;
+  work_without += keep.work;
+}
+
+TEST(ReplanRestart, CorridorMazes) {
+  std::uint32_t restarted = 0;
+  std::uint64_t with = 0;
+  std::uint64_t without = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const int corridor = 3 + static_cast<int>(seed % 6U);
+    check_restart(
+        corridor_maze(seed, 12, corridor, 1 + static_cast<int>(seed % 2U), seed % 3U == 0U),
+        restarted, with, without);
+  }
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    std::uint32_t unused = 0;
+    check_restart(random_map(100U + seed, 160, seed % 2U == 0U ? 0.2 : 0.05, seed % 3U == 0U),
+                  unused, with, without);
+  }
+  // the case the limit is for occurs here, and giving up pays
+  EXPECT_GE(restarted, 1U);
+  EXPECT_LT(with, without);
+  std::printf("%u of 12 corridor-maze replans restarted; work %llu units against %llu\n", restarted,
+              static_cast<unsigned long long>(with), static_cast<unsigned long long>(without));
+}
+
+TEST(ReplanRestart, RefusesABadRatio) {
+  auvplan::PlannerConfig cfg;
+  cfg.dims = Dims{8, 8, 1};
+  std::vector<std::uint8_t> memory(auvplan::GridPlanner<2>::bytes_required(cfg));
+  auto planner = std::make_unique<auvplan::GridPlanner<2>>();
+  for (const double bad : {-1.0, std::nan(""), HUGE_VAL}) {
+    cfg.replan_restart_ratio = bad;
+    Arena arena(memory.data(), memory.size());
+    EXPECT_EQ(planner->init(arena, cfg), Status::kInvalidArgument) << bad;
+  }
+  for (const double good : {0.0, 0.25, 1.0, 1e6}) {
+    cfg.replan_restart_ratio = good;
+    Arena arena(memory.data(), memory.size());
+    EXPECT_EQ(planner->init(arena, cfg), Status::kOk) << good;
+  }
+}
+
+TEST(ReplanRestart, MovingAiMaze) {
+  const std::string path =
+      data_file("AUVPLAN_MOVINGAI_DIR", AUVPLAN_MOVINGAI_DEFAULT_DIR, "maze512-32-9.map");
+  if (path.empty() || !std::ifstream(path).good()) {
+    GTEST_SKIP() << "Moving AI data not found: no '" << path
+                 << "' (set AUVPLAN_MOVINGAI_DIR); the maze replan restart is NOT checked";
+  }
+  Problem p;
+  std::string error;
+  ASSERT_TRUE(load_movingai(path, p, error)) << error;
+  p.name = "maze512-32-9";
+  p.start = Cell{373, 48, 0};
+  p.goal = Cell{235, 236, 0};
+  p.has_change = true;
+  p.new_start = Cell{383, 48, 0};
+  p.box_lo = Cell{456, 329, 0};
+  p.box_hi = Cell{461, 334, 0};
+  std::uint32_t restarted = 0;
+  std::uint64_t with = 0;
+  std::uint64_t without = 0;
+  check_restart(p, restarted, with, without);
+  EXPECT_EQ(restarted, 1U);
+  // measured: 493 535 against 1 020 331 units
+  EXPECT_LT(2U * with, without);
 }
 
 }  // namespace

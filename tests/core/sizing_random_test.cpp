@@ -45,8 +45,11 @@ struct Peaks {
 // One random map in `P`'s mode, sized by `fit`: a first plan, then
 // replans after the vehicle moves and cells near its path toggle; returns
 // the marks (checked against what step() showed) and the overflows.
+// `restart_ratio`: PlannerConfig::replan_restart_ratio (a replan that gives
+// up for its raise work also ends an overflow before it happens).
 template <class P>
-Peaks random_run(const Dims& dims, std::uint64_t seed, SizingFit fit) {
+Peaks random_run(const Dims& dims, std::uint64_t seed, SizingFit fit,
+                 double restart_ratio = auvplan::PlannerConfig{}.replan_restart_ratio) {
   Rng rng(seed);
   CostParams params;
   params.c = rng.uniform() * 2.0;
@@ -55,7 +58,8 @@ Peaks random_run(const Dims& dims, std::uint64_t seed, SizingFit fit) {
   params.k = P::Graph::kHeadings > 1 ? 1.0 + rng.uniform() * 4.0 : 0.0;
   params.model = rng.chance(0.5) ? auvplan::CurrentModel::kEnergy : auvplan::CurrentModel::kNone;
   params.uniform_current = auvplan::Vec3(rng.uniform() * 0.4 - 0.2, rng.uniform() * 0.4 - 0.2, 0.0);
-  const auto sz = P::sizing(dims, fit, params);
+  auto sz = P::sizing(dims, fit, params);
+  sz.config.replan_restart_ratio = restart_ratio;
   std::vector<std::uint8_t> memory(sz.bytes);
   Arena arena(memory.data(), memory.size());
   auto p = std::make_unique<P>();
@@ -116,10 +120,10 @@ Peaks random_run(const Dims& dims, std::uint64_t seed, SizingFit fit) {
   const auto& s = p->stats();
   out.recoveries = s.recoveries;
   out.failures = s.capacity_failures;
-  // a replan that overflows restarts within the same step(), so only
-  // queue_peak keeps its mark
+  // a replan that overflows (or gives up for its raise work) restarts
+  // within the same step(), so only queue_peak keeps its mark
   EXPECT_GE(s.queue_peak, seen_queue) << "seed " << seed;
-  if (s.recoveries == 0U) {
+  if (s.recoveries == 0U && s.repair_restarts == 0U) {
     EXPECT_EQ(s.queue_peak, seen_queue) << "seed " << seed;
   }
   EXPECT_GE(s.path_peak, seen_path) << "seed " << seed;
@@ -174,15 +178,16 @@ TEST(SizingRandom, RecommendedFitsRandomMaps3DLattice) {
 }
 
 // The default queue is not enough for one of the maps above: a replan
-// overflows it, restarts by itself and then fits (queue_peak says so).
+// overflows it, restarts by itself and then fits (queue_peak says so). The
+// replan is kept from giving up earlier for its raise work (ratio 0).
 TEST(SizingRandom, DefaultQueueOverflowsAReplanOnA3DMap) {
   using P = GridPlanner<3, CostModel<3>, false>;
-  const Peaks k = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kDefault);
+  const Peaks k = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kDefault, 0.0);
   EXPECT_EQ(k.queue, k.queue_capacity);
   EXPECT_EQ(k.queue_capacity, P::queue_capacity_for(auvplan::PlannerConfig{Dims{40, 40, 36}}));
   EXPECT_GE(k.recoveries, 1U);
   EXPECT_EQ(k.failures, 0U);
-  const Peaks r = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kRecommended);
+  const Peaks r = random_run<P>(Dims{40, 40, 36}, 204, SizingFit::kRecommended, 0.0);
   EXPECT_LT(r.queue, r.queue_capacity);
   EXPECT_EQ(r.recoveries, 0U);
 }

@@ -73,6 +73,7 @@ struct Spec {
 struct Scenario {
   std::string name;
   std::vector<double> update_s, replan_s, scratch_s, replan_exp, scratch_exp;
+  std::uint32_t repair_restarts = 0;  ///< replans restarted for outgrowing a fresh plan
   bool ran = false;
 };
 
@@ -356,12 +357,14 @@ class Runner {
     }
     double t1 = now();
     std::uint64_t e0 = p.stats().search.expansions;
+    const std::uint32_t rr0 = p.stats().repair_restarts;
     Status st = p.plan();
     const double t2 = now();
     const double inc_cost = p.start_cost();
     s.update_s.push_back(t1 - t0);
     s.replan_s.push_back(t2 - t1);
     s.replan_exp.push_back(static_cast<double>(p.stats().search.expansions - e0));
+    s.repair_restarts += p.stats().repair_restarts - rr0;
     if (st != Status::kOk && st != Status::kNoPath) {
       r.error = s.name + ": replan " + status_name(st);
       return false;
@@ -713,7 +716,8 @@ void write_json(const std::string& path, const std::vector<Result>& work,
         o << ", ";
         json_vec_stats(o, "scratch_expansions", s.scratch_exp, 1.0);
         const double rp = median(s.replan_s);
-        o << ", \"speedup\": " << (rp > 0 ? median(s.scratch_s) / rp : 0.0) << "}";
+        o << ", \"speedup\": " << (rp > 0 ? median(s.scratch_s) / rp : 0.0)
+          << ", \"repair_restarts\": " << s.repair_restarts << "}";
       }
       o << "},\n     \"slices\": [";
       for (std::size_t k = 0; k < r.slices.size(); ++k) {

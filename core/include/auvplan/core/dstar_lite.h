@@ -59,6 +59,10 @@ struct SearchStats {
   /// over all restarts.
   std::uint32_t queue_high_water = 0;
   std::uint32_t overflows = 0;  ///< insertions refused by a full queue
+  /// Work a search from scratch never does, since init: underconsistent
+  /// expansions (raises) and the re-derivations of the predecessors whose
+  /// rhs went through a raised vertex, one unit each.
+  std::uint64_t raise_units = 0;
 };
 
 template <class Graph>
@@ -99,6 +103,8 @@ class DStarLite {
     start_point_ = graph_->point(start);
     reset_next_ = 0;
     resetting_ = true;
+    raise_limit_ = kNoRaiseLimit;
+    raise_limited_ = false;
   }
 
   /// Unit costs, in Work ticks (kTicksPerUnit = one expansion, which
@@ -147,6 +153,16 @@ class DStarLite {
     return true;
   }
 
+  /// run() stops (kInProgress, raise_limited() true) once
+  /// stats().raise_units reaches `units` (a total since init), so that the
+  /// caller can restart a repair that costs more than a fresh plan would;
+  /// it may pass it by the re-derivations of one raise (kDegree). restart()
+  /// lifts it. O(1).
+  void set_raise_limit(std::uint64_t units) noexcept { raise_limit_ = units; }
+  static constexpr std::uint64_t kNoRaiseLimit = ~std::uint64_t{0};
+  /// Whether the last run() stopped at the raise limit. O(1).
+  [[nodiscard]] bool raise_limited() const noexcept { return raise_limited_; }
+
   /// Whether a restart's reset is still pending.
   [[nodiscard]] bool resetting() const noexcept { return resetting_; }
   /// Whether the queue has refused an insertion since the last restart().
@@ -164,7 +180,8 @@ class DStarLite {
   /// charged to `w` (an expansion, and each predecessor an underconsistent
   /// expansion re-derives, is one unit; see the unit costs above). Returns
   /// kOk when the start is consistent (path cost final), kNoPath when it is
-  /// consistent and unreachable, kInProgress when the budget ran out first,
+  /// consistent and unreachable, kInProgress when the budget ran out first
+  /// (or the raise limit was reached: raise_limited()),
   /// and kCapacityExceeded once the queue has refused an insertion (until
   /// restart()). O(budget * degree * log queue).
   [[nodiscard]] Status run(Work& w) noexcept {
@@ -172,6 +189,7 @@ class DStarLite {
     const std::uint64_t used0 = w.used;
     std::uint32_t n = 0;
     Status result = Status::kInProgress;
+    raise_limited_ = false;
     if (resetting_ && !continue_reset(w)) {
       stats_.last_step_expansions = 0;
       stats_.last_step_work = static_cast<std::uint32_t>(
@@ -190,6 +208,10 @@ class DStarLite {
       if (start_consistent()) {
         // the start may stay overconsistent (g > rhs): rhs(start) is its cost
         result = rhs(start_) == kInfinity ? Status::kNoPath : Status::kOk;
+        break;
+      }
+      if (stats_.raise_units >= raise_limit_) {
+        raise_limited_ = true;
         break;
       }
       if (!w.afford(kExpansionTicks)) break;
@@ -284,6 +306,7 @@ class DStarLite {
         return;
       }
       w.charge(kExpansionTicks);
+      ++stats_.raise_units;
       raise_done_ |= mask;
       set_rhs(p, best_through_successors(p));
     });
@@ -403,6 +426,7 @@ class DStarLite {
     // underconsistent: raise u, and re-derive every rhs that went through it
     const double g_old = g_[u];
     g_[u] = kInfinity;
+    ++stats_.raise_units;
     if (!graph_->is_goal(u)) {
       set_rhs(u, best_through_successors(u));
     } else {
@@ -433,6 +457,8 @@ class DStarLite {
   std::uint32_t raise_u_ = 0;
   double raise_g_old_ = 0.0;
   std::uint32_t raise_done_ = 0;
+  std::uint64_t raise_limit_ = kNoRaiseLimit;  ///< see set_raise_limit()
+  bool raise_limited_ = false;
   SearchStats stats_;
 };
 

@@ -60,6 +60,14 @@ struct PlannerConfig {
   /// one, usually after fewer expansions. init() refuses w < 1, w > 1e6 or
   /// a non-finite w with kInvalidArgument.
   double heuristic_weight = 1.0;
+  /// A replan gives up and restarts from scratch (sliced, in the same
+  /// step() budget; Stats::repair_restarts) once its raise work
+  /// (SearchStats::raise_units since the search was last consistent: work
+  /// a fresh search never does) exceeds this many times the search work of
+  /// the last fresh plan (Stats::fresh_plan_work), at least one unit. 0
+  /// never restarts. Paths and costs do not depend on it. init() refuses a
+  /// negative or non-finite value with kInvalidArgument.
+  double replan_restart_ratio = 1.0;
 };
 
 /// How GridPlanner::sizing() picks the queue and path capacities.
@@ -141,8 +149,14 @@ class GridPlanner {
     SearchStats search;
     std::uint32_t path_length = 0;  ///< cells in the current path
     std::uint32_t path_capacity = 0;
-    std::uint32_t replans = 0;            ///< consistent results after a change
-    std::uint32_t recoveries = 0;         ///< sliced restarts after an overflow in a replan
+    std::uint32_t replans = 0;     ///< consistent results after a change
+    std::uint32_t recoveries = 0;  ///< sliced restarts after an overflow in a replan
+    /// Sliced restarts of replans whose raise work outgrew a fresh plan
+    /// (PlannerConfig::replan_restart_ratio).
+    std::uint32_t repair_restarts = 0;
+    /// Search work of the last plan from scratch (restart to its first
+    /// consistent result, the reset included), in units; 0 before the first.
+    std::uint64_t fresh_plan_work = 0;
     std::uint32_t capacity_failures = 0;  ///< fresh plans that did not fit
     std::uint32_t pending_cells = 0;      ///< cells queued for re-derivation
     std::uint32_t dirty_overflows = 0;    ///< times the queue spilled into a sweep
@@ -246,6 +260,11 @@ class GridPlanner {
     live_ = false;
     if (!GridType::valid_dims(cfg.dims) || states_for(cfg) == 0) return Status::kInvalidArgument;
     if (!search_.set_heuristic_weight(cfg.heuristic_weight)) return Status::kInvalidArgument;
+    // !(x <= max) also refuses NaN
+    if (!(cfg.replan_restart_ratio >= 0.0) || !(cfg.replan_restart_ratio <= 1e300)) {
+      return Status::kInvalidArgument;
+    }
+    restart_ratio_ = cfg.replan_restart_ratio;
     Status st = grid_.init(arena, cfg.dims, cfg.corner_cutting);
     if (st != Status::kOk) return st;
     st = cost_.init(arena, grid_, params);
@@ -452,10 +471,12 @@ class GridPlanner {
     invalidate_path();
     failed_ = false;
     if (has_goal_ && has_start_) {
-      search_.restart(start_);
+      search_.restart(start_);  // also lifts the raise limit
       live_ = true;
       fresh_ = true;
       consistent_once_ = false;
+      restart_work_ = 0;
+      fresh_measured_ = false;
     }
   }
 
@@ -472,7 +493,9 @@ class GridPlanner {
   /// last one, check the status); kCapacityExceeded: a fresh plan does not
   /// fit the queue or the path buffer (a replan that overflowed restarts by
   /// itself first); the previous path is kept, and the next change of
-  /// start, goal, map or current tries again.
+  /// start, goal, map or current tries again. A replan whose raise work
+  /// outgrows the last fresh plan (PlannerConfig::replan_restart_ratio)
+  /// restarts in O(1) and goes on clearing in the same budget.
   [[nodiscard]] Status step(std::uint32_t max_expansions) noexcept {
     if (!ready_) return Status::kNotInitialised;
     Work w = Work::units(max_expansions);
@@ -672,7 +695,9 @@ class GridPlanner {
       if (failed_) return Status::kCapacityExceeded;
       if (path_current_) return last_result_;
       if (!ext_active_) {
+        const std::uint64_t used0 = w.used;
         const Status st = search_.run(w);
+        restart_work_ += w.used - used0;
         const std::uint32_t work = stats_.search.last_step_work;
         expansions += search_.stats().last_step_expansions;
         stats_.search = search_.stats();
@@ -689,6 +714,12 @@ class GridPlanner {
           ++stats_.capacity_failures;
           return st;
         }
+        if (st == Status::kInProgress && search_.raise_limited()) {
+          ++stats_.repair_restarts;
+          restart();
+          continue;
+        }
+        if (st == Status::kOk || st == Status::kNoPath) arm_repair_limit();
         if (st != Status::kOk) return st;
         consistent_once_ = true;
         ext_active_ = true;
@@ -718,6 +749,24 @@ class GridPlanner {
   void recover() noexcept {
     ++stats_.recoveries;
     restart();
+  }
+
+  // The search is consistent: the work of a plan from scratch is measured
+  // (if no change came in since its restart), and the next repair may
+  // raise at most restart_ratio_ x that much before it is restarted. O(1).
+  void arm_repair_limit() noexcept {
+    if (fresh_ && !fresh_measured_) {
+      fresh_measured_ = true;
+      stats_.fresh_plan_work = (restart_work_ + kUnit - 1U) / kUnit;
+    }
+    if (restart_ratio_ <= 0.0 || stats_.fresh_plan_work == 0) return;
+    const double allowance = restart_ratio_ * static_cast<double>(stats_.fresh_plan_work);
+    const std::uint64_t units = allowance < 1.0       ? 1U
+                                : allowance >= 1.8e19 ? Search::kNoRaiseLimit
+                                                      : static_cast<std::uint64_t>(allowance);
+    const std::uint64_t now = search_.stats().raise_units;
+    search_.set_raise_limit(units > Search::kNoRaiseLimit - now ? Search::kNoRaiseLimit
+                                                                : now + units);
   }
 
   // Follows argmin c(s,t) + g(t) from the start (in greedy steering mode,
@@ -793,6 +842,10 @@ class GridPlanner {
   bool fresh_ = false;            ///< no change re-derived since the restart
   bool consistent_once_ = false;  ///< the search has been consistent since it
   bool failed_ = false;           ///< a fresh plan did not fit; waits for a change
+  // repair restarts
+  double restart_ratio_ = 1.0;      ///< PlannerConfig::replan_restart_ratio
+  std::uint64_t restart_work_ = 0;  ///< search ticks since the last restart
+  bool fresh_measured_ = false;     ///< fresh_plan_work taken since it
   // path extraction
   bool path_current_ = false;  ///< path_/last_result_ match the search
   bool ext_active_ = false;
