@@ -79,8 +79,9 @@ endforeach()
 set_tests_properties(core.movingai.arena PROPERTIES LABELS core)
 set_tests_properties(core.movingai.maze PROPERTIES LABELS "core;heavy")
 
-# The replan bound (<= 2 expansions per vertex touched): the Moving AI maze
-# case skips loudly without the data; seeded mazes and maps need none.
+# The replan bound (<= 2 expansions per vertex touched) and the restart of a
+# repair that outgrows a fresh plan: the Moving AI maze cases skip loudly
+# without the data; seeded mazes and maps need none.
 # (core_test has AUVPLAN_MOVINGAI_DEFAULT_DIR.)
 auvplan_core_test(core_replan_maze_test replan_maze_test.cpp)
 add_subdirectory(cost)

@@ -8,6 +8,9 @@
 // from a Graph wrapper that counts for_each_predecessor(u) calls: the search
 // makes exactly one per expansion of u (key refreshes make none). The
 // replanned cost must equal a plain Dijkstra's on the changed map.
+// ReplanRestart: the planner gives up a repair whose raise work outgrows the
+// last fresh plan (PlannerConfig::replan_restart_ratio), in one step and in
+// slices, with the same costs.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
