@@ -71,8 +71,9 @@ Status write_counter(const char* path, std::uint32_t value) {
   if (fd < 0) return io_error(tmp, "create", errno);
   char text[16];
   const int len = std::snprintf(text, sizeof text, "%u\n", value);
-  const bool wrote = ::write(fd, text, static_cast<std::size_t>(len)) == len;
-  const int werr = errno;
+  const ssize_t w = ::write(fd, text, static_cast<std::size_t>(len));
+  const bool wrote = w == len;
+  const int werr = w < 0 ? errno : EIO;  // a short write sets no errno
   const bool synced = wrote && ::fsync(fd) == 0;
   const int serr = errno;
   ::close(fd);

@@ -29,3 +29,14 @@ auvplan_warnings(port_linux_open_test)
 gtest_discover_tests(port_linux_open_test
   TEST_PREFIX "port_linux."
   PROPERTIES LABELS "port_linux")
+
+# boot_epoch and EventLoop failure paths against interposed open, read,
+# write, fsync, rename, getrandom, poll, timerfd_settime and pthread_sigmask
+# (its own program, for the same reason).
+add_executable(port_linux_fault_test syscall_fault_test.cpp)
+target_link_libraries(port_linux_fault_test PRIVATE auvplan_port_linux GTest::gtest_main
+  ${CMAKE_DL_LIBS})
+auvplan_warnings(port_linux_fault_test)
+gtest_discover_tests(port_linux_fault_test
+  TEST_PREFIX "port_linux."
+  PROPERTIES LABELS "port_linux")
