@@ -39,7 +39,8 @@ class Harness {
   using Node = PlannerNode<Planner, 8, 512>;
   static constexpr int kDim = Node::kDim;
 
-  explicit Harness(auvplan_fuzz::Input& in) : in_(in) {}
+  // the bus outlives one input (LLVMFuzzerTestOneInput)
+  Harness(auvplan_fuzz::Input& in, FakeCanBus& bus) : in_(in), bus_(&bus) {}
 
   void run() {
     PlannerConfig pc;
@@ -74,7 +75,7 @@ class Harness {
     nc.stale_timeout_ns = 200000000ULL;
     nc.status_period_ns = 100000000ULL;
     nc.start_on_goal = in_.flag();
-    bus_ = std::make_unique<FakeCanBus>();
+    bus_->reset();
     node_ = std::make_unique<Node>(*bus_, clock_, log_, planner_, nc);
     node_mem_.assign(Node::bytes_required(planner_), 0);
     Arena na(node_mem_.data(), node_mem_.size());
@@ -284,9 +285,10 @@ class Harness {
   auvplan_fuzz::Input& in_;
   Planner planner_;
   Dims dims_{};
+  // per input and sized exactly, so that ASan sees any access past an arena
   std::vector<std::uint8_t> mem_;
   std::vector<std::uint8_t> node_mem_;
-  std::unique_ptr<FakeCanBus> bus_;
+  FakeCanBus* bus_;
   FakeClock clock_;
   CountingLog log_;
   std::unique_ptr<Node> node_;
@@ -300,12 +302,15 @@ class Harness {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  // One bus for all inputs (its 12 k frame slots are 230 KB): reset() gives
+  // each input a new bus without a large zeroed allocation per input.
+  static FakeCanBus bus;
   auvplan_fuzz::Input in(data, size);
   if (in.flag()) {
-    Harness<GridPlanner<3, CostModel<3>, false>> h(in);
+    Harness<GridPlanner<3, CostModel<3>, false>> h(in, bus);
     h.run();
   } else {
-    Harness<GridPlanner<2, CostModel<2>, true>> h(in);
+    Harness<GridPlanner<2, CostModel<2>, true>> h(in, bus);
     h.run();
   }
   return 0;

@@ -52,6 +52,19 @@ class FakeCanBus final : public hal::CanBus {
   hal::CanBusState state() const override { return state_; }
 
   // ---- test controls
+  /// Back to a new bus's state: empty queues, no faults, counters 0. The
+  /// arrays are not cleared (only queued entries are ever read), so a
+  /// fuzz target can reuse one bus per input cheaply. O(1).
+  void reset() {
+    rx_head_ = 0;
+    rx_size_ = 0;
+    tx_size_ = 0;
+    state_ = hal::CanBusState{};
+    tx_room = -1;
+    fail_sends = 0;
+    send_calls = 0;
+    receive_calls = 0;
+  }
   hal::CanBusState& bus_state() { return state_; }
   [[nodiscard]] std::size_t tx_size() const { return tx_size_; }
   [[nodiscard]] const hal::CanFrame& tx(std::size_t i) const { return tx_[i]; }

@@ -27,6 +27,48 @@ struct Dims {
   std::int32_t depth = 1;
 };
 
+/// One neighbour move (Moves<kDim>::Move).
+struct GridMove {
+  std::int32_t dx, dy, dz;
+  std::uint8_t axes;  ///< number of non-zero components: 1, 2 or 3
+  double length;      ///< 1, sqrt 2 or sqrt 3 cells
+};
+
+namespace geometry_detail {
+
+template <int kDim>
+struct MoveTable {
+  GridMove m[kDim == 2 ? 8 : 26];
+};
+
+template <int kDim>
+constexpr MoveTable<kDim> make_move_table() noexcept {
+  MoveTable<kDim> t{};
+  int n = 0;
+  const int zlo = kDim == 2 ? 0 : -1;
+  const int zhi = kDim == 2 ? 0 : 1;
+  for (int dz = zlo; dz <= zhi; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const int axes = (dx != 0) + (dy != 0) + (dz != 0);
+        const double len = axes == 1 ? 1.0 : (axes == 2 ? kSqrt2 : kSqrt3);
+        t.m[n] = GridMove{dx, dy, dz, static_cast<std::uint8_t>(axes), len};
+        ++n;
+      }
+    }
+  }
+  return t;
+}
+
+// Computed once at compile time: move(d) is a table read, also in builds
+// whose instrumentation keeps the compiler from folding a per-call rebuild
+// (coverage, sanitizers, the fuzzers).
+template <int kDim>
+inline constexpr MoveTable<kDim> kMoveTable = make_move_table<kDim>();
+
+}  // namespace geometry_detail
+
 /// The neighbour moves of a `kDim`-dimensional grid, in a fixed order where
 /// move d and move kCount-1-d are opposite.
 template <int kDim>
@@ -34,13 +76,10 @@ struct Moves {
   static_assert(kDim == 2 || kDim == 3, "2D or 3D grids only");
   static constexpr int kCount = kDim == 2 ? 8 : 26;
 
-  struct Move {
-    std::int32_t dx, dy, dz;
-    std::uint8_t axes;  ///< number of non-zero components: 1, 2 or 3
-    double length;      ///< 1, sqrt 2 or sqrt 3 cells
-  };
+  using Move = GridMove;
 
-  static constexpr Move move(int d) noexcept { return table().m[d]; }
+  /// O(1).
+  static constexpr Move move(int d) noexcept { return geometry_detail::kMoveTable<kDim>.m[d]; }
   /// The move with these components (each -1, 0 or 1, not all 0), or -1.
   static constexpr int index_of(int dx, int dy, int dz) noexcept {
     if (dx < -1 || dx > 1 || dy < -1 || dy > 1 || dz < -1 || dz > 1) return -1;
@@ -51,29 +90,6 @@ struct Moves {
     return lex > centre ? lex - 1 : lex;
   }
   static constexpr int opposite(int d) noexcept { return kCount - 1 - d; }
-
- private:
-  struct Table {
-    Move m[kCount];
-  };
-  static constexpr Table table() noexcept {
-    Table t{};
-    int n = 0;
-    const int zlo = kDim == 2 ? 0 : -1;
-    const int zhi = kDim == 2 ? 0 : 1;
-    for (int dz = zlo; dz <= zhi; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const int axes = (dx != 0) + (dy != 0) + (dz != 0);
-          const double len = axes == 1 ? 1.0 : (axes == 2 ? kSqrt2 : kSqrt3);
-          t.m[n] = Move{dx, dy, dz, static_cast<std::uint8_t>(axes), len};
-          ++n;
-        }
-      }
-    }
-    return t;
-  }
 };
 
 /// Shortest 8/26-connected distance in an empty grid (octile distance and
