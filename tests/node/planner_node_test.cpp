@@ -3,6 +3,7 @@
 // queue overruns, and published plans checked as paths on the planner's grid.
 #include <auvplan/node/planner_node.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -110,11 +111,12 @@ template <class P>
   return ::testing::AssertionSuccess();
 }
 
-template <class P, std::size_t kQ = 64>
+template <class P, std::size_t kQ = 64, std::size_t kPath = 4096, std::size_t kWaypoints = 1024>
 struct Rig {
-  using Node = PlannerNode<P, kQ>;
+  using Node = PlannerNode<P, kQ, kPath, kWaypoints>;
 
-  explicit Rig(Dims dims, NodeConfig cfg = NodeConfig{}, CostParams cp = CostParams{},
+  explicit Rig(Dims dims, NodeConfig cfg = NodeConfig{},
+               typename P::CostParams cp = typename P::CostParams{},
                const std::vector<std::pair<Cell, Cell>>& static_boxes = {}) {
     PlannerConfig pc;
     pc.dims = dims;
@@ -1007,6 +1009,225 @@ TEST(PlannerNodeWaypoints, OpenWaterFewWaypoints) {
   EXPECT_EQ(cells, 80U);
   EXPECT_LE(plans.back().count * 5U, cells);
   EXPECT_GE(plans.back().count, 2U);
+}
+
+
+// ---- Every planner the node library ships (node/src/planner_node.cpp), in
+// cells and in waypoint mode, with a heading and a uniform current: the
+// plan is valid on the planner's grid, the waypoints are a subsequence of
+// it with free segments, and a current is applied exactly when the planner
+// has a current field.
+
+namespace shipped_test {
+
+// Independent segment check on the planner's grid (2D or 3D): every cell
+// whose closed unit box a densely sampled point of the segment touches is
+// free (the no-corner-cutting rule of the node's planners).
+template <class P>
+bool segment_free(const P& planner, const Cell& a, const Cell& b) {
+  const double d[3] = {static_cast<double>(b.x - a.x), static_cast<double>(b.y - a.y),
+                       static_cast<double>(b.z - a.z)};
+  const int samples = 200 * (1 + static_cast<int>(std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2])));
+  for (int i = 0; i <= samples; ++i) {
+    const double t = static_cast<double>(i) / samples;
+    const double q[3] = {a.x + t * d[0], a.y + t * d[1], a.z + t * d[2]};
+    for (int m = 0; m < 27; ++m) {
+      const Cell c{static_cast<std::int32_t>(std::lround(q[0])) + m % 3 - 1,
+                   static_cast<std::int32_t>(std::lround(q[1])) + m / 3 % 3 - 1,
+                   static_cast<std::int32_t>(std::lround(q[2])) + m / 9 - 1};
+      if (!planner.grid().in_bounds(c) || planner.grid().at(c) == Occupancy::kFree) continue;
+      if (std::abs(q[0] - c.x) <= 0.5 + 1e-6 && std::abs(q[1] - c.y) <= 0.5 + 1e-6 &&
+          std::abs(q[2] - c.z) <= 0.5 + 1e-6) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+
+template <class P>
+constexpr bool kHasCurrentField = detail::HasCurrentField<P>::value;
+
+}  // namespace shipped_test
+
+template <class P>
+class PlannerNodeShipped : public ::testing::Test {};
+using ShippedPlanners =
+    ::testing::Types<GridPlanner<2, CostModel<2>, false>, GridPlanner<3, CostModel<3>, false>,
+                     GridPlanner<3, CostModel<3>, true>, GridPlanner<3>>;
+TYPED_TEST_SUITE(PlannerNodeShipped, ShippedPlanners);
+
+TYPED_TEST(PlannerNodeShipped, CellsAndWaypointPlansAroundAWallWithHeadingAndCurrent) {
+  using P = TypeParam;
+  constexpr int kDim = PlannerNode<P>::kDim;
+  const Dims dims{14, 10, kDim == 3 ? 3 : 1};
+  // a wall across x = 6 with a gap at the top: the plan must bend
+  const std::vector<std::pair<Cell, Cell>> wall = {{Cell{6, 0, 0}, Cell{6, 7, dims.depth - 1}}};
+  const Cell start{1, 1, 0};
+  const Cell goal{12, 2, dims.depth - 1};
+  for (const bool waypoints : {false, true}) {
+    SCOPED_TRACE(waypoints ? "waypoints" : "cells");
+    NodeConfig cfg;
+    cfg.publish_waypoints = waypoints;
+    Rig<P> r(dims, cfg, typename P::CostParams{}, wall);
+    r.goal(goal);
+    r.position(start, 1, 0, 0);  // moving in +x
+    r.settle(3000);
+    ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+    std::vector<Plan> plans = plans_sent(r.bus);
+    ASSERT_EQ(plans.size(), 1U);
+    const Plan& plan = plans[0];
+    ASSERT_TRUE(plan.complete());
+    std::vector<Cell> cells;
+    for (std::uint32_t k = 0; k < r.node->published_size(); ++k)
+      cells.push_back(r.node->published_cell(k));
+    EXPECT_TRUE(valid_path(r.planner, cells, start, goal));
+    ASSERT_EQ(plan.count, r.node->published_frames());
+    for (std::uint32_t k = 0; k < plan.count; ++k)
+      EXPECT_EQ(plan.cells[k], r.node->published_frame_cell(k)) << "frame " << k;
+    if (!waypoints) {
+      EXPECT_EQ(plan.cells, cells);
+    } else {
+      EXPECT_LT(plan.cells.size(), cells.size());  // the wall's corner, not every cell
+      EXPECT_EQ(plan.cells.front(), start);
+      EXPECT_EQ(plan.cells.back(), goal);
+      std::size_t k = 0;
+      for (const Cell& q : plan.cells) {
+        while (k < cells.size() && cells[k] != q) ++k;
+        EXPECT_LT(k, cells.size()) << "waypoint not on the cell path";
+      }
+      for (std::size_t i = 1; i < plan.cells.size(); ++i)
+        EXPECT_TRUE(shipped_test::segment_free(r.planner, plan.cells[i - 1], plan.cells[i]))
+            << "segment " << i;
+    }
+    // a uniform current: applied and replanned only with a current field
+    const std::uint32_t applied = r.node->stats().events_applied;
+    CurrentMeasurementMsg cm;
+    cm.scope = CurrentScope::kUniform;
+    cm.u_m_s = 0.4F;
+    r.inject(cm, MessageKind::kCurrentMeasurement);
+    r.settle(3000);
+    if constexpr (shipped_test::kHasCurrentField<P>) {
+      EXPECT_EQ(r.node->stats().unsupported, 0U);
+      EXPECT_EQ(r.node->stats().events_applied, applied + 1U);
+      EXPECT_NEAR(r.planner.cost().current().at(0U).x(), 0.4, 0.01);
+      EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+    } else {
+      EXPECT_EQ(r.node->stats().unsupported, 1U);
+      EXPECT_EQ(r.node->stats().events_applied, applied);
+    }
+    // a heading the dimension cannot have (dz in 2D) is refused, the plan kept
+    const std::uint32_t bad = r.node->stats().frames_malformed;
+    const std::uint16_t id = r.node->plan_id();
+    r.position(start, 0, 0, 1);
+    r.settle(3000);
+    EXPECT_EQ(r.node->stats().frames_malformed, bad + (kDim == 2 ? 1U : 0U));
+    if (kDim == 2) {
+      EXPECT_EQ(r.node->plan_id(), id);
+    }
+    EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+  }
+}
+
+// Waypoint mode: while the vehicle stays on a published segment the plan
+// stands (no new PlanId) even when it is not on the cell path; off the
+// segments, or with a published segment blocked, a new plan goes out.
+TEST(PlannerNodeWaypoints, VehicleOnASegmentKeepsThePlanOffItOrBlockedReplans) {
+  NodeConfig cfg;
+  cfg.publish_waypoints = true;
+  Rig<Planner2> r(Dims{20, 12, 1}, cfg);
+  const Cell goal{16, 8, 0};
+  r.goal(goal);
+  r.position(Cell{0, 0, 0});
+  r.settle(3000);
+  ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+  std::vector<Plan> plans = plans_sent(r.bus);
+  ASSERT_EQ(plans.size(), 1U);
+  // open water: one segment, (0,0) -> (16,8); its cell centres (2k, k)
+  ASSERT_EQ(plans[0].cells, (std::vector<Cell>{{0, 0, 0}, goal}));
+  std::vector<Cell> published;
+  for (std::uint32_t k = 0; k < r.node->published_size(); ++k)
+    published.push_back(r.node->published_cell(k));
+  std::vector<Cell> on_segment;  // first those not on the cell path
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::int32_t k = 1; k < 8; ++k) {
+      const Cell c{2 * k, k, 0};
+      const bool on_path = std::find(published.begin(), published.end(), c) != published.end();
+      if (on_path == (pass == 1)) on_segment.push_back(c);
+    }
+  }
+  const std::uint16_t id = r.node->plan_id();
+  const std::uint32_t before = r.node->stats().plans_published;
+  for (const Cell& v : on_segment) {
+    r.position(v);
+    r.settle(3000);
+    ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+    EXPECT_EQ(r.planner.path_cell(0), v);
+    EXPECT_EQ(r.node->plan_id(), id) << "new plan at (" << v.x << "," << v.y << ")";
+    EXPECT_EQ(r.node->stats().plans_published, before);
+  }
+  // off the segment: a new plan from there
+  r.bus.clear_tx();
+  r.position(Cell{8, 1, 0});
+  r.settle(3000);
+  plans = plans_sent(r.bus);
+  ASSERT_EQ(plans.size(), 1U);
+  EXPECT_NE(plans[0].id, id);
+  EXPECT_EQ(plans[0].cells.front(), (Cell{8, 1, 0}));
+  EXPECT_EQ(plans[0].cells.back(), goal);
+  // back on a segment of the new plan, then a wall across its last segment
+  ASSERT_TRUE(plans[0].complete());
+  const Cell a = plans[0].cells[plans[0].cells.size() - 2];
+  const Cell block{(a.x + goal.x) / 2, (a.y + goal.y) / 2, 0};
+  ASSERT_NE(block, a);
+  ASSERT_NE(block, goal);
+  const std::uint16_t id2 = plans[0].id;
+  r.bus.clear_tx();
+  r.obstacle(Cell{block.x, block.y - 1, 0}, Cell{block.x, block.y + 1, 0});
+  r.settle(3000);
+  ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+  plans = plans_sent(r.bus);
+  ASSERT_EQ(plans.size(), 1U);
+  EXPECT_NE(plans[0].id, id2);
+  ASSERT_TRUE(plans[0].complete());
+  for (std::size_t i = 1; i < plans[0].cells.size(); ++i)
+    EXPECT_TRUE(shipped_test::segment_free(r.planner, plans[0].cells[i - 1], plans[0].cells[i]))
+        << "segment " << i;
+}
+
+// More waypoints than the node holds: the plan goes out as cells, counted.
+TEST(PlannerNodeWaypoints, TooManyWaypointsAreSentAsCells) {
+  NodeConfig cfg;
+  cfg.publish_waypoints = true;
+  // a comb of walls: the path zig-zags, needing more than 3 waypoints
+  std::vector<std::pair<Cell, Cell>> walls;
+  for (std::int32_t x = 2; x < 18; x += 4) {
+    walls.push_back({Cell{x, 0, 0}, Cell{x, 8, 0}});
+    walls.push_back({Cell{x + 2, 2, 0}, Cell{x + 2, 10, 0}});
+  }
+  Rig<Planner2, 64, 4096, 3> r(Dims{20, 11, 1}, cfg, CostParams{}, walls);
+  Rig<Planner2> ref(Dims{20, 11, 1}, cfg, CostParams{}, walls);
+  r.goal(Cell{19, 0, 0});
+  r.position(Cell{0, 0, 0});
+  r.settle(3000);
+  ref.goal(Cell{19, 0, 0});
+  ref.position(Cell{0, 0, 0});
+  ref.settle(3000);
+  ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+  ASSERT_EQ(ref.node->state(), PlannerState::kPathValid);
+  const std::vector<Plan> wide = plans_sent(ref.bus);
+  ASSERT_EQ(wide.size(), 1U);
+  ASSERT_GT(wide[0].count, 3U) << "the map needs more waypoints than the small node holds";
+  EXPECT_EQ(r.node->stats().waypoint_overflows, 1U);
+  const std::vector<Plan> plans = plans_sent(r.bus);
+  ASSERT_EQ(plans.size(), 1U);
+  ASSERT_TRUE(plans[0].complete());
+  EXPECT_EQ(plans[0].count, r.node->published_size());
+  std::vector<Cell> cells;
+  for (std::uint32_t k = 0; k < r.node->published_size(); ++k)
+    cells.push_back(r.node->published_cell(k));
+  EXPECT_EQ(plans[0].cells, cells);
+  EXPECT_TRUE(valid_path(r.planner, cells, Cell{0, 0, 0}, Cell{19, 0, 0}));
 }
 
 }  // namespace
