@@ -3,6 +3,9 @@
 #include <cstdint>
 #include <limits>
 
+#include <set>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include <auvplan/node/can_codec.h>
@@ -533,6 +536,24 @@ TEST(TxCounters, CountsModulo16PerMessage) {
   }
   EXPECT_EQ(tx.next(MessageKind::kWaypoint), 0);
   EXPECT_EQ(tx.next(MessageKind::kHeartbeat), 0);
+}
+
+// Every decode status has its own stable name (logs, the CLI's candump
+// reader); an unknown value reads "unknown".
+TEST(CanCodecNames, DecodeStatusNamesAreDistinct) {
+  const DecodeStatus all[] = {DecodeStatus::kOk,          DecodeStatus::kNotDataFrame,
+                              DecodeStatus::kNotExtended, DecodeStatus::kWrongId,
+                              DecodeStatus::kWrongLength, DecodeStatus::kOutOfRange};
+  std::set<std::string> names;
+  for (const DecodeStatus st : all) {
+    const std::string n = decode_status_name(st);
+    EXPECT_FALSE(n.empty());
+    EXPECT_NE(n, "unknown");
+    names.insert(n);
+  }
+  EXPECT_EQ(names.size(), std::size(all));
+  EXPECT_STREQ(decode_status_name(DecodeStatus::kWrongLength), "wrong_length");
+  EXPECT_STREQ(decode_status_name(static_cast<DecodeStatus>(200)), "unknown");
 }
 
 }  // namespace

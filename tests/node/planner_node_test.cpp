@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <deque>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -1127,6 +1128,56 @@ TYPED_TEST(PlannerNodeShipped, CellsAndWaypointPlansAroundAWallWithHeadingAndCur
     }
     EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
   }
+}
+
+// The start-up calls (goal and position before any CAN traffic) of every
+// shipped planner: a heading index out of range is refused, no heading and
+// each valid heading plan from the cell; and, with a per-cell current
+// field, a per-cell CurrentMeasurement changes that cell's current only.
+TYPED_TEST(PlannerNodeShipped, StartUpCallsHeadingsAndPerCellCurrents) {
+  using P = TypeParam;
+  constexpr int kDim = PlannerNode<P>::kDim;
+  const Dims dims{8, 6, kDim == 3 ? 2 : 1};
+  typename P::CostParams cp{};
+  if constexpr (shipped_test::kHasCurrentField<P>) {
+    cp.per_cell_current = true;
+    cp.model = CurrentModel::kEnergy;
+  }
+  Rig<P> r(dims, NodeConfig{}, cp);
+  const Cell goal{6, 4, dims.depth - 1};
+  ASSERT_EQ(r.node->set_goal(goal), Status::kOk);
+  EXPECT_EQ(r.node->set_position(Cell{1, 1, 0}, -1), Status::kInvalidArgument);
+  EXPECT_EQ(r.node->set_position(Cell{1, 1, 0}, P::kNoHeading + 1), Status::kInvalidArgument);
+  std::set<int> headings = {0, P::kNoHeading / 2, P::kNoHeading};  // lattice: a few of them
+  for (const int h : headings) {
+    ASSERT_EQ(r.node->set_position(Cell{1, 1, 0}, h), Status::kOk) << "heading " << h;
+    r.node->start();
+    r.settle(3000);
+    ASSERT_EQ(r.node->state(), PlannerState::kPathValid) << "heading " << h;
+    EXPECT_EQ(r.planner.path_cell(0), (Cell{1, 1, 0}));
+    EXPECT_EQ(r.planner.path_cell(r.planner.path_size() - 1U), goal);
+  }
+  CurrentMeasurementMsg cm;
+  cm.scope = CurrentScope::kCell;
+  cm.cell = {3, 2, 0};
+  cm.u_m_s = -0.3F;
+  r.inject(cm, MessageKind::kCurrentMeasurement);
+  r.settle(3000);
+  if constexpr (shipped_test::kHasCurrentField<P>) {
+    const auto& field = r.planner.cost().current();
+    EXPECT_NEAR(field.at(r.planner.grid().index(Cell{3, 2, 0})).x(), -0.3, 0.01);
+    EXPECT_EQ(field.at(r.planner.grid().index(Cell{4, 2, 0})).x(), 0.0);
+    EXPECT_EQ(r.node->stats().unsupported, 0U);
+    // the same value again is within the dead-band: ignored
+    r.clock.advance_ms(2000);
+    r.position(Cell{1, 1, 0});  // fresh again (stale after 2 s)
+    r.inject(cm, MessageKind::kCurrentMeasurement);
+    r.settle(3000);
+    EXPECT_EQ(r.node->stats().currents_ignored, 1U);
+  } else {
+    EXPECT_EQ(r.node->stats().unsupported, 1U);
+  }
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
 }
 
 // Waypoint mode: while the vehicle stays on a published segment the plan

@@ -18,6 +18,8 @@ function(auvplan_gtest_filter out)
   set(suites "")
   foreach(file ${ARGN})
     get_filename_component(path ${file} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+    # re-configure when the file changes: a new suite joins the filter
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${path})
     file(STRINGS ${path} lines REGEX "^[ \t]*(TEST|TEST_F|TEST_P|TYPED_TEST|TYPED_TEST_P)[ \t]*\\(")
     set(found FALSE)
     foreach(line ${lines})
