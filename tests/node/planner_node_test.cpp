@@ -1180,6 +1180,58 @@ TYPED_TEST(PlannerNodeShipped, StartUpCallsHeadingsAndPerCellCurrents) {
   EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
 }
 
+// Start-up calls outside the grid on any axis are refused and change
+// nothing; the same goal again is no new plan; a uniform current waits out
+// the rate limit in its slot (the newest value wins); a clock that jumps
+// back is counted and the heartbeat goes on.
+TEST(PlannerNode, StartUpBoundsSameGoalCurrentRateLimitAndClockBack) {
+  CostParams cp;
+  cp.model = CurrentModel::kEnergy;
+  Rig<Planner3> r(Dims{8, 6, 3}, NodeConfig{}, cp);
+  for (const Cell& c : {Cell{-1, 0, 0}, Cell{0, -1, 0}, Cell{0, 0, -1}, Cell{8, 0, 0},
+                        Cell{0, 6, 0}, Cell{0, 0, 3}}) {
+    EXPECT_EQ(r.node->set_goal(c), Status::kOutOfRange);
+    EXPECT_EQ(r.node->set_position(c), Status::kOutOfRange);
+  }
+  r.tick(3);
+  EXPECT_EQ(r.node->state(), PlannerState::kIdle);
+  EXPECT_EQ(r.node->stats().plans_published, 0U);
+  ASSERT_EQ(r.node->set_goal(Cell{6, 4, 2}), Status::kOk);
+  ASSERT_EQ(r.node->set_position(Cell{1, 1, 0}), Status::kOk);
+  r.node->start();
+  r.settle(3000);
+  ASSERT_EQ(r.node->state(), PlannerState::kPathValid);
+  EXPECT_EQ(r.node->stats().plans_published, 1U);
+  r.goal(Cell{6, 4, 2});  // the goal in force
+  r.settle(3000);
+  EXPECT_EQ(r.node->stats().plans_published, 1U);
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+
+  CurrentMeasurementMsg cm;
+  cm.scope = CurrentScope::kUniform;
+  cm.u_m_s = 0.2F;
+  r.inject(cm, MessageKind::kCurrentMeasurement);
+  r.tick();
+  EXPECT_NEAR(r.planner.cost().current().at(0U).x(), 0.2, 0.01);
+  cm.u_m_s = 0.5F;  // within the 1 s rate limit: waits
+  r.inject(cm, MessageKind::kCurrentMeasurement);
+  r.tick(5);
+  EXPECT_NEAR(r.planner.cost().current().at(0U).x(), 0.2, 0.01);
+  r.clock.advance_ms(1000);
+  r.position(Cell{1, 1, 0});
+  r.tick();
+  EXPECT_NEAR(r.planner.cost().current().at(0U).x(), 0.5, 0.01);
+
+  r.settle(3000);
+  r.bus.clear_tx();
+  r.clock.set_ns(r.clock.now_ns() - 3000000000ULL);  // 3 s back
+  r.position(Cell{1, 1, 0});
+  r.tick(150);  // 1.5 s
+  EXPECT_EQ(r.node->stats().clock_jumps_back, 1U);
+  EXPECT_GE(sent<HeartbeatMsg>(r.bus, MessageKind::kHeartbeat).size(), 1U);
+  EXPECT_EQ(r.node->state(), PlannerState::kPathValid);
+}
+
 // Waypoint mode: while the vehicle stays on a published segment the plan
 // stands (no new PlanId) even when it is not on the cell path; off the
 // segments, or with a published segment blocked, a new plan goes out.

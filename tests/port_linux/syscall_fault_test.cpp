@@ -138,11 +138,11 @@ bool exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
 
 namespace sft = syscall_fault_test;
 
-extern "C" int open(const char* path, int flags, ...) {
+extern "C" int open(const char* file, int oflag, ...) {
   mode_t mode = 0;
-  if ((flags & O_CREAT) != 0) {
+  if ((oflag & O_CREAT) != 0) {
     va_list ap;
-    va_start(ap, flags);
+    va_start(ap, oflag);
     mode = static_cast<mode_t>(va_arg(ap, int));
     va_end(ap);
   }
@@ -154,20 +154,20 @@ extern "C" int open(const char* path, int flags, ...) {
     return static_cast<int>(a->ret);
   }
   static const auto next = sft::real<int (*)(const char*, int, ...)>("open");
-  return next(path, flags, mode);
+  return next(file, oflag, mode);
 }
 
-extern "C" ssize_t read(int fd, void* buf, size_t n) {
+extern "C" ssize_t read(int fd, void* buf, size_t nbytes) {
   if (const sft::Action* a = sft::take(sft::kRead)) {
     if (a->err != 0) {
       errno = a->err;
       return -1;
     }
-    std::memcpy(buf, &a->value, n < sizeof a->value ? n : sizeof a->value);
+    std::memcpy(buf, &a->value, nbytes < sizeof a->value ? nbytes : sizeof a->value);
     return a->ret;
   }
   static const auto next = sft::real<ssize_t (*)(int, void*, size_t)>("read");
-  return next(fd, buf, n);
+  return next(fd, buf, nbytes);
 }
 
 extern "C" ssize_t write(int fd, const void* buf, size_t n) {
@@ -191,6 +191,7 @@ extern "C" int fsync(int fd) {
   return next(fd);
 }
 
+// NOLINTNEXTLINE(readability-inconsistent-declaration-parameter-name): glibc names them old, new
 extern "C" int rename(const char* from, const char* to) {
   if (const sft::Action* a = sft::take(sft::kRename)) {
     errno = a->err;
@@ -200,46 +201,46 @@ extern "C" int rename(const char* from, const char* to) {
   return next(from, to);
 }
 
-extern "C" ssize_t getrandom(void* buf, size_t n, unsigned flags) {
+extern "C" ssize_t getrandom(void* buffer, size_t length, unsigned flags) {
   if (const sft::Action* a = sft::take(sft::kGetrandom)) {
     if (a->err != 0) {
       errno = a->err;
       return -1;
     }
-    std::memcpy(buf, &a->value, n < sizeof a->value ? n : sizeof a->value);
+    std::memcpy(buffer, &a->value, length < sizeof a->value ? length : sizeof a->value);
     return a->ret;
   }
   static const auto next = sft::real<ssize_t (*)(void*, size_t, unsigned)>("getrandom");
-  return next(buf, n, flags);
+  return next(buffer, length, flags);
 }
 
-extern "C" int poll(pollfd* fds, nfds_t n, int timeout) {
+extern "C" int poll(pollfd* fds, nfds_t nfds, int timeout) {
   if (const sft::Action* a = sft::take(sft::kPoll)) {
     if (a->err != 0) {
       errno = a->err;
       return -1;
     }
-    for (nfds_t i = 0; i < n; ++i) fds[i].revents = a->revents;
+    for (nfds_t i = 0; i < nfds; ++i) fds[i].revents = a->revents;
     return static_cast<int>(a->ret);
   }
   static const auto next = sft::real<int (*)(pollfd*, nfds_t, int)>("poll");
-  return next(fds, n, timeout);
+  return next(fds, nfds, timeout);
 }
 
-extern "C" int timerfd_settime(int fd, int flags, const itimerspec* spec, itimerspec* old) {
+extern "C" int timerfd_settime(int fd, int flags, const itimerspec* utmr, itimerspec* otmr) {
   if (const sft::Action* a = sft::take(sft::kTimerSet)) {
     errno = a->err;
     return a->err != 0 ? -1 : static_cast<int>(a->ret);
   }
   static const auto next =
       sft::real<int (*)(int, int, const itimerspec*, itimerspec*)>("timerfd_settime");
-  return next(fd, flags, spec, old);
+  return next(fd, flags, utmr, otmr);
 }
 
-extern "C" int pthread_sigmask(int how, const sigset_t* set, sigset_t* old) noexcept {
+extern "C" int pthread_sigmask(int how, const sigset_t* newmask, sigset_t* oldmask) noexcept {
   if (const sft::Action* a = sft::take(sft::kSigmask)) return a->err;
   static const auto next = sft::real<int (*)(int, const sigset_t*, sigset_t*)>("pthread_sigmask");
-  return next(how, set, old);
+  return next(how, newmask, oldmask);
 }
 
 namespace auvplan::port_linux {
@@ -295,11 +296,11 @@ TEST_F(SyscallFault, BootCounterReadIsRetriedOnEintr) {
 
 TEST_F(SyscallFault, BootCounterWriteFsyncOrRenameFailureKeepsTheOldCounter) {
   struct Case {
-    sft::Sys sys;
+    sft::Sys sys = sft::kOpen;
     sft::Action action;
-    const char* step;  // in the message
-    int err;           // errno in the message
-    bool names_tmp;    // the message names PATH.tmp (else PATH)
+    const char* step = "";   // in the message
+    int err = 0;             // errno in the message
+    bool names_tmp = false;  // the message names PATH.tmp (else PATH)
   };
   const Case cases[] = {
       {sft::kWrite, fail(ENOSPC), "write", ENOSPC, true},
@@ -429,9 +430,9 @@ TEST_F(SyscallFault, WaitTickRetriesEintrAndEagainAndFailsOnErrors) {
   EXPECT_EQ(loop.missed_ticks(), missed + 2U);
 
   struct Case {
-    const char* what;
+    const char* what = "";
     sft::Action poll;
-    bool scripted_read;
+    bool scripted_read = false;
     sft::Action read;
   };
   const Case cases[] = {
