@@ -1012,7 +1012,6 @@ TEST(PlannerNodeWaypoints, OpenWaterFewWaypoints) {
   EXPECT_GE(plans.back().count, 2U);
 }
 
-
 // ---- Every planner the node library ships (node/src/planner_node.cpp), in
 // cells and in waypoint mode, with a heading and a uniform current: the
 // plan is valid on the planner's grid, the waypoints are a subsequence of
@@ -1028,7 +1027,8 @@ template <class P>
 bool segment_free(const P& planner, const Cell& a, const Cell& b) {
   const double d[3] = {static_cast<double>(b.x - a.x), static_cast<double>(b.y - a.y),
                        static_cast<double>(b.z - a.z)};
-  const int samples = 200 * (1 + static_cast<int>(std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2])));
+  const int samples =
+      200 * (1 + static_cast<int>(std::abs(d[0]) + std::abs(d[1]) + std::abs(d[2])));
   for (int i = 0; i <= samples; ++i) {
     const double t = static_cast<double>(i) / samples;
     const double q[3] = {a.x + t * d[0], a.y + t * d[1], a.z + t * d[2]};
