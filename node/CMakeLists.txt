@@ -4,7 +4,8 @@
 add_library(auvplan_node STATIC
   src/can_codec.cpp
   src/node_core.cpp
-  src/planner_node.cpp)
+  src/planner_node.cpp
+  src/node_map.cpp)
 add_library(auvplan::node ALIAS auvplan_node)
 target_include_directories(auvplan_node PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

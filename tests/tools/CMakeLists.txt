@@ -83,3 +83,8 @@ if(Python3_Interpreter_FOUND)
             ${PROJECT_SOURCE_DIR})
   set_tests_properties(tools_doc_links tools_python_packages PROPERTIES LABELS "tools" TIMEOUT 60)
 endif()
+
+# Node maps: YAML -> node map -> node gives the same plans (bundled
+# scenarios, 2D and 3D), and `auvplan export --node-map` writes those bytes.
+target_sources(tools_test PRIVATE node_map_roundtrip_test.cpp)
+auvplan_tools_test(tools_node_map "Scenarios/NodeMapRoundTrip.*:NodeMapExport.*")

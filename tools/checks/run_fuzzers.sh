@@ -22,7 +22,7 @@
 set -uo pipefail
 
 top=$(cd "$(dirname "$0")/../.." && pwd)
-all_names=(can_decode node_frames planner scenario movingai current_import)
+all_names=(can_decode node_frames node_map planner scenario movingai current_import)
 
 fuzz_env() {
   export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:allocator_may_return_null=1}

@@ -7,6 +7,7 @@ add_library(auvplan_scenario STATIC
   scenario.cpp
   geo.cpp
   mission_export.cpp
+  node_map_export.cpp
   run.cpp
   output.cpp
   output_file.cpp
@@ -25,7 +26,7 @@ target_include_directories(auvplan_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # yaml-cpp's imported target carries no include directory on Debian (its
 # headers are in /usr/include), so they are system headers either way.
 target_link_libraries(auvplan_scenario
-  PUBLIC auvplan_core nlohmann_json::nlohmann_json
+  PUBLIC auvplan_core auvplan_node nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp)
 target_compile_features(auvplan_scenario PUBLIC cxx_std_17)
 auvplan_warnings(auvplan_scenario)

@@ -2,7 +2,8 @@
 // (occupancy, events, distance, danger band, current) and the planned paths
 // for ParaView, or the same data as JSON for tools/plot. Formats:
 // docs/tools.md. `--mission FILE --format F`: the plan's waypoints for an
-// autopilot or a map (mission_export.h, docs/geo.md).
+// autopilot or a map (mission_export.h, docs/geo.md). `--node-map FILE`:
+// the scenario as a node map for auvplan-node (node_map_export.h, docs/node.md).
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -15,6 +16,7 @@
 #include "commands.h"
 #include "map_data.h"
 #include "mission_export.h"
+#include "node_map_export.h"
 #include "output.h"
 #include "output_file.h"
 #include "tool_commands.h"
@@ -26,6 +28,7 @@ const char* const kExportHelp =
     "usage: auvplan export SCENARIO [--vtk OUT.vtk] [--json-map OUT.json]\n"
     "                      [--mission FILE [--format F] [--plan executed|initial]\n"
     "                       [--cells] [--capture-radius M] [--lead M]]\n"
+    "                      [--node-map OUT.avnm]\n"
     "\n"
     "Plans and executes SCENARIO, then writes\n"
     "  --vtk OUT.vtk       legacy VTK (ASCII) for ParaView: OUT.vtk is the grid\n"
@@ -52,6 +55,9 @@ const char* const kExportHelp =
     "  --capture-radius M  waypoint acceptance radius in metres (default: the\n"
     "                      cell size); MOOS slip_radius is twice it\n"
     "  --lead M            MOOS lead distance in metres (default: 2 cell sizes)\n"
+    "  --node-map OUT      the scenario as a node map for auvplan-node (binary,\n"
+    "                      CRC-checked; docs/node.md); needs no plan: alone, it\n"
+    "                      only loads the scenario\n"
     "  -h, --help          this text\n"
     "\n"
     "exit status: 0 written (path found), 2 written but no path to the goal,\n"
@@ -65,6 +71,7 @@ int export_command(const std::vector<std::string>& args) {
   std::string vtk;
   std::string json_map;
   std::string mission;
+  std::string node_map;
   std::string format_name;
   bool initial = false;
   bool cells = false;
@@ -75,12 +82,15 @@ int export_command(const std::vector<std::string>& args) {
       std::cout << kExportHelp;
       return 0;
     }
-    if (a == "--vtk" || a == "--json-map" || a == "--mission") {
+    if (a == "--vtk" || a == "--json-map" || a == "--mission" || a == "--node-map") {
       if (i + 1 >= args.size()) {
         std::cerr << "auvplan export: " << a << " needs a file name\n";
         return kExitUsage;
       }
-      (a == "--vtk" ? vtk : a == "--json-map" ? json_map : mission) = args[++i];
+      (a == "--vtk"        ? vtk
+       : a == "--json-map" ? json_map
+       : a == "--mission"  ? mission
+                           : node_map) = args[++i];
     } else if (a == "--format" || a == "--plan" || a == "--capture-radius" || a == "--lead") {
       if (i + 1 >= args.size()) {
         std::cerr << "auvplan export: " << a << " needs a value\n";
@@ -126,8 +136,8 @@ int export_command(const std::vector<std::string>& args) {
       return kExitUsage;
     }
   }
-  if (file.empty() || (vtk.empty() && json_map.empty() && mission.empty())) {
-    std::cerr << "auvplan export: need SCENARIO and --vtk, --json-map or --mission\n"
+  if (file.empty() || (vtk.empty() && json_map.empty() && mission.empty() && node_map.empty())) {
+    std::cerr << "auvplan export: need SCENARIO and --vtk, --json-map, --mission or --node-map\n"
               << kExportHelp;
     return kExitUsage;
   }
@@ -149,17 +159,27 @@ int export_command(const std::vector<std::string>& args) {
     }
   }
   // Checked before the run: the reason, and no long run for nothing.
-  for (const std::string* o : {&vtk, &json_map, &mission}) {
+  for (const std::string* o : {&vtk, &json_map, &mission, &node_map}) {
     if (o->empty()) continue;
     const std::string why = output_file_problem(*o);
     if (!why.empty()) {
       std::cerr << "auvplan export: "
                 << (o == &vtk        ? "--vtk "
                     : o == &json_map ? "--json-map "
-                                     : "--mission ")
+                    : o == &mission  ? "--mission "
+                                     : "--node-map ")
                 << *o << ": " << why << "\n";
       return 3;
     }
+  }
+  if (!node_map.empty()) {
+    try {
+      write_node_map_file(load_scenario(file), node_map);
+    } catch (const ScenarioError& e) {
+      std::cerr << e.what() << "\n";
+      return 3;
+    }
+    if (vtk.empty() && json_map.empty() && mission.empty()) return 0;
   }
   Scenario s;
   RunResult r;

@@ -1,6 +1,9 @@
 // auvplan-node: the planner node on a SocketCAN interface.
 //   auvplan-node --can vcan0 --scenario mission.yaml [--tick-ms 10] [--max-expansions N]
-// Loads the map and cost parameters from a scenario file, then runs
+//   auvplan-node --can vcan0 --node-map mission.avnm ...
+// Loads the map and cost parameters from a scenario file or a node map
+// (`auvplan export --node-map`, node_map.h; the build without the host tools,
+// AUVPLAN_BUILD_TOOLS=OFF, reads node maps only), then runs
 // PlannerNode::tick() once per tick period (timerfd; not on CAN data) until
 // SIGINT or SIGTERM; a plan half published then is finished first (at most
 // --drain-ms, default 1 s, more). Allocates at start-up only (scenario, planner arena).
@@ -11,6 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 #include <vector>
@@ -20,6 +25,7 @@
 #include <auvplan/core/grid_planner.h>
 #include <auvplan/core/status.h>
 #include <auvplan/node/can_codec.h>
+#include <auvplan/node/node_map.h>
 #include <auvplan/node/planner_node.h>
 #include <auvplan/port_linux/boot_epoch.h>
 #include <auvplan/port_linux/event_loop.h>
@@ -28,7 +34,10 @@
 #include <auvplan/port_linux/socket_can_bus.h>
 #include <auvplan/port_linux/stderr_log.h>
 
+#if AUVPLAN_NODE_SCENARIO
+#include "node_map_export.h"
 #include "scenario.h"
+#endif
 
 namespace {
 
@@ -40,7 +49,7 @@ constexpr int kExitScenario = 3;
 constexpr int kExitPlanner = 4;  // planner memory / init
 
 constexpr const char* kUsage =
-    "usage: auvplan-node --can IFNAME --scenario FILE [options]\n"
+    "usage: auvplan-node --can IFNAME (--scenario FILE | --node-map FILE) [options]\n"
     "\n"
     "Runs the auvplan planner node on a SocketCAN interface (protocol:\n"
     "docs/can_protocol.md, tools/can/auvplan.dbc). The scenario file gives the\n"
@@ -48,7 +57,9 @@ constexpr const char* kUsage =
     "used until VehiclePosition / Goal frames replace them.\n"
     "\n"
     "  --can IFNAME           CAN interface, e.g. vcan0 or can0\n"
-    "  --scenario FILE        scenario (YAML or JSON, docs/scenarios.md)\n"
+    "  --scenario FILE        scenario (YAML or JSON, docs/scenarios.md), or a\n"
+    "                         node map (recognised by its magic AVNM)\n"
+    "  --node-map FILE        node map only (auvplan export --node-map; docs/node.md)\n"
     "  --tick-ms N            tick period in ms (default 10)\n"
     "  --max-expansions N     work budget per tick in expansion-equivalents\n"
     "                         (default 2000; docs/realtime.md)\n"
@@ -78,7 +89,8 @@ constexpr const char* kUsage =
 struct Options {
   std::string can;
   std::string scenario;
-  std::string epoch_file;  // empty: random Epoch
+  bool node_map_only = false;  ///< --node-map: the file must be a node map
+  std::string epoch_file;      // empty: random Epoch
   std::uint32_t tick_ms = 10;
   std::uint32_t drain_ms = 1000;
   node::NodeConfig node;
@@ -124,10 +136,15 @@ int parse(int argc, char** argv, Options& o) {
       const char* v = value("--can");
       if (v == nullptr) return kExitUsage;
       o.can = v;
-    } else if (a == "--scenario") {
-      const char* v = value("--scenario");
+    } else if (a == "--scenario" || a == "--node-map") {
+      const char* v = value(a.c_str());
       if (v == nullptr) return kExitUsage;
+      if (!o.scenario.empty()) {
+        std::fprintf(stderr, "auvplan-node: one --scenario or --node-map only\n");
+        return kExitUsage;
+      }
       o.scenario = v;
+      o.node_map_only = a == "--node-map";
     } else if (a == "--tick-ms") {
       if (!number("--tick-ms", 1, 10000, o.tick_ms)) return kExitUsage;
     } else if (a == "--max-expansions") {
@@ -173,14 +190,31 @@ int parse(int argc, char** argv, Options& o) {
     }
   }
   if (o.can.empty() || o.scenario.empty()) {
-    std::fprintf(stderr, "auvplan-node: --can and --scenario are required (see --help)\n");
+    std::fprintf(stderr,
+                 "auvplan-node: --can and --scenario (or --node-map) are required (see --help)\n");
     return kExitUsage;
   }
   return 0;
 }
 
+// What the node takes from its input file: a scenario (host build) or a
+// node map (node_map.h), one of the two pointers set.
+struct Source {
+  std::string file;
+  int dim = 2;
+  Dims dims{};
+  bool corner_cutting = false;
+  CostParams params{};
+  Cell start{};
+  Cell goal{};
+  const node::NodeMap* map = nullptr;
+#if AUVPLAN_NODE_SCENARIO
+  const cli::Scenario* scenario = nullptr;
+#endif
+};
+
 template <int kDim, bool kLattice>
-int run(const cli::Scenario& s, Options o) {
+int run(const Source& s, Options o) {
   using Planner = GridPlanner<kDim, CostModel<kDim>, kLattice>;
   using Node = node::PlannerNode<Planner>;
 
@@ -197,22 +231,16 @@ int run(const cli::Scenario& s, Options o) {
     std::fprintf(stderr, "auvplan-node: planner init (%zu bytes): %s\n", bytes, status_name(st));
     return kExitPlanner;
   }
-  // A sensor mission with `prior: none` starts on an empty map: the
-  // obstacles are the truth that ObstacleReports reveal (docs/scenarios.md, "Sensor missions").
-  const bool prior = !s.sensor.enabled || s.sensor.prior_static;
-  if (prior) {
-    for (const cli::Box& b : s.obstacles) (void)planner->set_box(b.lo, b.hi, true);
+  // Static obstacles and per-cell current. A sensor mission with `prior:
+  // none` starts on an empty map (the obstacles are the truth that
+  // ObstacleReports reveal; docs/scenarios.md, "Sensor missions"); its node
+  // map holds no obstacles.
+  if (s.map != nullptr) {
+    (void)node::apply_node_map(*s.map, *planner);
   }
-  if (s.current.per_cell()) {
-    for (std::int32_t z = 0; z < s.dims.depth; ++z) {
-      for (std::int32_t y = 0; y < s.dims.height; ++y) {
-        for (std::int32_t x = 0; x < s.dims.width; ++x) {
-          const Cell c{x, y, z};
-          (void)planner->set_current(c, s.current.at(c));
-        }
-      }
-    }
-  }
+#if AUVPLAN_NODE_SCENARIO
+  if (s.scenario != nullptr) cli::apply_scenario(*s.scenario, *planner);
+#endif
 
   // Check the interface first, for a plain message ("No such device").
   if (if_nametoindex(o.can.c_str()) == 0) {
@@ -314,6 +342,27 @@ int run(const cli::Scenario& s, Options o) {
   return 0;
 }
 
+// Reads `path` whole (at start-up; the only file the node reads). False
+// with the errno text in `why`.
+bool read_file(const std::string& path, std::vector<std::uint8_t>& out, std::string& why) {
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    why = errno != 0 ? std::strerror(errno) : "cannot open";
+    return false;
+  }
+  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    why = "read error";
+    return false;
+  }
+  return true;
+}
+
+bool is_node_map(const std::vector<std::uint8_t>& bytes) {
+  return bytes.size() >= 4 && std::memcmp(bytes.data(), "AVNM", 4) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -321,17 +370,59 @@ int main(int argc, char** argv) {
   const int pr = parse(argc, argv, o);
   if (pr == -1) return 0;
   if (pr != 0) return pr;
-  cli::Scenario s;
-  try {
-    s = cli::load_scenario(o.scenario);
-  } catch (const cli::ScenarioError& e) {
-    std::fprintf(stderr, "auvplan-node: %s\n", e.what());
-    return kExitScenario;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "auvplan-node: %s: %s\n", o.scenario.c_str(), e.what());
+  std::vector<std::uint8_t> bytes;
+  std::string why;
+  if (!read_file(o.scenario, bytes, why)) {
+    std::fprintf(stderr, "auvplan-node: %s: %s\n", o.scenario.c_str(), why.c_str());
     return kExitScenario;
   }
-  const bool lattice = s.params.turn_mode == TurnMode::kLattice && s.params.k > 0.0;
-  if (s.dim == 2) return lattice ? run<2, true>(s, o) : run<2, false>(s, o);
-  return lattice ? run<3, true>(s, o) : run<3, false>(s, o);
+  Source src;
+  src.file = o.scenario;
+  node::NodeMap map;
+#if AUVPLAN_NODE_SCENARIO
+  cli::Scenario scenario;
+#endif
+  if (o.node_map_only || is_node_map(bytes)) {
+    node::NodeMapError err;
+    if (!node::parse_node_map(bytes.data(), bytes.size(), map, err)) {
+      std::fprintf(stderr, "auvplan-node: %s: %s: %s (byte %u)\n", o.scenario.c_str(), err.field,
+                   err.reason, static_cast<unsigned>(err.offset));
+      return kExitScenario;
+    }
+    src.dim = map.dim;
+    src.dims = map.dims;
+    src.corner_cutting = map.corner_cutting;
+    src.params = map.params;
+    src.start = map.start;
+    src.goal = map.goal;
+    src.map = &map;
+  } else {
+#if AUVPLAN_NODE_SCENARIO
+    try {
+      scenario = cli::load_scenario(o.scenario);
+    } catch (const cli::ScenarioError& e) {
+      std::fprintf(stderr, "auvplan-node: %s\n", e.what());
+      return kExitScenario;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "auvplan-node: %s: %s\n", o.scenario.c_str(), e.what());
+      return kExitScenario;
+    }
+    src.dim = scenario.dim;
+    src.dims = scenario.dims;
+    src.corner_cutting = scenario.corner_cutting;
+    src.params = scenario.params;
+    src.start = scenario.start;
+    src.goal = scenario.goal;
+    src.scenario = &scenario;
+#else
+    std::fprintf(stderr,
+                 "auvplan-node: %s: header.magic: not a node map (no AVNM); this build reads "
+                 "node maps only (auvplan export --node-map; docs/node.md)\n",
+                 o.scenario.c_str());
+    return kExitScenario;
+#endif
+  }
+  const bool lattice = src.params.turn_mode == TurnMode::kLattice && src.params.k > 0.0;
+  if (src.dim == 2) return lattice ? run<2, true>(src, o) : run<2, false>(src, o);
+  return lattice ? run<3, true>(src, o) : run<3, false>(src, o);
 }
