@@ -71,3 +71,25 @@ add_executable(test_node_alloc node_alloc_test.cpp test_panic.cpp)
 target_link_libraries(test_node_alloc PRIVATE auvplan_node auvplan_test_counting_alloc)
 auvplan_warnings(test_node_alloc)
 add_test(NAME test_node_alloc COMMAND test_node_alloc)
+
+# auvplan-node --plan-once on the committed node maps in maps/ (exported
+# from the scenarios that tools_node_map lists, which also checks they are
+# current): the output line (cost as a hex float, path length and hash) must
+# be maps/NAME.plan exactly, on the host and, cross-built, under qemu-user
+# (node_aarch64_plan_once.*): the same plans, bit for bit.
+if(TARGET auvplan-node)
+  if(CMAKE_CROSSCOMPILING)
+    set(_plan_once node_${CMAKE_SYSTEM_PROCESSOR}_plan_once)
+  else()
+    set(_plan_once node_plan_once)
+  endif()
+  foreach(map example_2d vortex_2d paper_3d_current map3d_dynamic node_e2e)
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/maps/${map}.plan _expected)
+    string(STRIP "${_expected}" _expected)
+    string(REGEX REPLACE "([][+.*()^$?|\\\\])" "\\\\\\1" _expected "${_expected}")
+    add_test(NAME ${_plan_once}.${map}
+      COMMAND auvplan-node --node-map ${CMAKE_CURRENT_SOURCE_DIR}/maps/${map}.avnm --plan-once)
+    set_tests_properties(${_plan_once}.${map} PROPERTIES
+      PASS_REGULAR_EXPRESSION "^${_expected}\n$" TIMEOUT 60)
+  endforeach()
+endif()

@@ -15,6 +15,7 @@
 #include <iterator>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <auvplan/core/arena.h>
@@ -152,6 +153,23 @@ INSTANTIATE_TEST_SUITE_P(
                       "tools/scenarios/paper/t4_2d_x_full_paper.yaml",
                       "tests/vcan/node_e2e_scenario.json", "tests/vcan/node_faults_scenario.json",
                       "tests/vcan/sim_mission_scenario.json"));
+
+// tests/node/maps/NAME.avnm (run by node_plan_once.* and, cross-built, by
+// node_aarch64_plan_once.*) is what the export writes today.
+TEST(NodeMapExport, CommittedMapsAreCurrent) {
+  const std::pair<const char*, const char*> maps[] = {
+      {"example_2d", "tools/scenarios/example_2d.yaml"},
+      {"vortex_2d", "tools/scenarios/vortex_2d.yaml"},
+      {"paper_3d_current", "tools/scenarios/paper_3d_current.yaml"},
+      {"map3d_dynamic", "tools/scenarios/paper/map3d_dynamic.yaml"},
+      {"node_e2e", "tests/vcan/node_e2e_scenario.json"}};
+  for (const auto& [name, scenario] : maps) {
+    EXPECT_EQ(
+        read_bytes(kRoot / "tests/node/maps" / (std::string(name) + ".avnm")),
+        auvplan::cli::node_map_bytes(auvplan::cli::load_scenario((kRoot / scenario).string())))
+        << name << ": regenerate with auvplan export " << scenario << " --node-map";
+  }
+}
 
 TEST(NodeMapExport, CliWritesTheSameBytes) {
   const fs::path scenario = kRoot / "tools/scenarios/vortex_2d.yaml";

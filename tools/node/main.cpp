@@ -47,6 +47,7 @@ constexpr int kExitUsage = 1;
 constexpr int kExitSystem = 2;  // CAN interface, event loop
 constexpr int kExitScenario = 3;
 constexpr int kExitPlanner = 4;  // planner memory / init
+constexpr int kExitNoPath = 5;   // --plan-once: no path
 
 constexpr const char* kUsage =
     "usage: auvplan-node --can IFNAME (--scenario FILE | --node-map FILE) [options]\n"
@@ -73,6 +74,10 @@ constexpr const char* kUsage =
     "                         waypoints (docs/node.md)\n"
     "  --waypoint-span N      path cells scanned per waypoint (default 16)\n"
     "  --idle                 ignore the scenario's start/goal; wait for CAN\n"
+    "  --plan-once            no CAN: plan start to goal once, print the cost (exact,\n"
+    "                         hex float), path length and path hash, exit 0 (path)\n"
+    "                         or 5 (none); checks a map offline, and that a\n"
+    "                         cross-built node plans as the host does\n"
     "  --epoch-file FILE      persisted boot counter for the Heartbeat Epoch\n"
     "                         (+1 per start; default: a random Epoch)\n"
     "  --drain-ms N           after SIGINT/SIGTERM, time to finish a plan being\n"
@@ -84,7 +89,7 @@ constexpr const char* kUsage =
     "most --drain-ms), then the node exits.\n"
     "Exit: 0 after SIGINT/SIGTERM; 1 bad arguments; 2 CAN interface, boot\n"
     "counter or OS error;\n"
-    "3 invalid scenario; 4 planner memory.\n";
+    "3 invalid scenario; 4 planner memory; 5 no path (--plan-once).\n";
 
 struct Options {
   std::string can;
@@ -95,6 +100,7 @@ struct Options {
   std::uint32_t drain_ms = 1000;
   node::NodeConfig node;
   bool idle = false;
+  bool plan_once = false;
   bool verbose = false;
 };
 
@@ -182,6 +188,8 @@ int parse(int argc, char** argv, Options& o) {
       if (!number("--drain-ms", 0, 600000, o.drain_ms)) return kExitUsage;
     } else if (a == "--idle") {
       o.idle = true;
+    } else if (a == "--plan-once") {
+      o.plan_once = true;
     } else if (a == "--verbose") {
       o.verbose = true;
     } else {
@@ -189,7 +197,7 @@ int parse(int argc, char** argv, Options& o) {
       return kExitUsage;
     }
   }
-  if (o.can.empty() || o.scenario.empty()) {
+  if ((o.can.empty() && !o.plan_once) || o.scenario.empty()) {
     std::fprintf(stderr,
                  "auvplan-node: --can and --scenario (or --node-map) are required (see --help)\n");
     return kExitUsage;
@@ -242,6 +250,26 @@ int run(const Source& s, Options o) {
   if (s.scenario != nullptr) cli::apply_scenario(*s.scenario, *planner);
 #endif
 
+  if (o.plan_once) {
+    // FNV-1a over the path cells: equal output means the same plan, bit for bit.
+    (void)planner->set_goal(s.goal);
+    (void)planner->set_start(s.start);
+    const Status ps = planner->plan();
+    std::uint64_t hash = 0xcbf29ce484222325ULL;
+    for (std::uint32_t k = 0; k < planner->path_size(); ++k) {
+      const Cell c = planner->path_cell(k);
+      for (const std::int32_t v : {c.x, c.y, c.z}) {
+        for (int b = 0; b < 4; ++b) {
+          hash ^= (static_cast<std::uint32_t>(v) >> (8 * b)) & 0xFFU;
+          hash *= 0x100000001b3ULL;
+        }
+      }
+    }
+    std::printf("plan-once: %s, cost %a, %u cells, path hash %016llx\n", status_name(ps),
+                planner->start_cost(), static_cast<unsigned>(planner->path_size()),
+                static_cast<unsigned long long>(hash));
+    return ps == Status::kOk ? 0 : kExitNoPath;
+  }
   // Check the interface first, for a plain message ("No such device").
   if (if_nametoindex(o.can.c_str()) == 0) {
     std::fprintf(stderr, "auvplan-node: can interface '%s': %s\n", o.can.c_str(),
