@@ -150,7 +150,7 @@ bool read_cost_record(std::uint8_t tag, const std::uint8_t* v, std::uint8_t len,
       return true;
     case kTagWeights:
       if (len != 56) return fail(err, "cost.weights", "record size is not 56 (7 doubles)", at);
-      for (int k = 0; k < 7; ++k) p.weights[k] = get_f64(v + 8 * k);
+      for (std::size_t k = 0; k < 7U; ++k) p.weights[k] = get_f64(v + 8U * k);
       return true;
     case kTagUniformCurrent:
       if (len != 24) {

@@ -36,7 +36,8 @@ void check_map(const NodeMap& m) {
     const std::uint64_t first =
         static_cast<std::uint64_t>(lo.x) +
         static_cast<std::uint64_t>(m.dims.width) *
-            (static_cast<std::uint64_t>(lo.y) + static_cast<std::uint64_t>(m.dims.height) * lo.z);
+            (static_cast<std::uint64_t>(lo.y) +
+             static_cast<std::uint64_t>(m.dims.height) * static_cast<std::uint64_t>(lo.z));
     AUVPLAN_FUZZ_CHECK(first >= prev_end);  // storage order, no overlap
     prev_end = first + static_cast<std::uint64_t>(hi.x - lo.x + 1);
     seen += static_cast<std::uint64_t>(hi.x - lo.x + 1);

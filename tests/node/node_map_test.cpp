@@ -36,8 +36,9 @@ Input random_input(std::mt19937& rng, int dim, bool clumped, double density, boo
   std::uniform_int_distribution<int> side(1, 40);
   r.in.dim = dim;
   r.in.dims = Dims{side(rng), side(rng), dim == 3 ? side(rng) % 12 + 1 : 1};
-  const std::size_t cells =
-      static_cast<std::size_t>(r.in.dims.width) * r.in.dims.height * r.in.dims.depth;
+  const std::size_t cells = static_cast<std::size_t>(r.in.dims.width) *
+                            static_cast<std::size_t>(r.in.dims.height) *
+                            static_cast<std::size_t>(r.in.dims.depth);
   r.blocked.assign(cells, 0);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (std::size_t i = 0; i < cells; ++i) {
@@ -148,7 +149,8 @@ std::vector<std::uint8_t> cells_from_runs(const NodeMap& m) {
       const std::size_t i =
           static_cast<std::size_t>(x) +
           static_cast<std::size_t>(m.dims.width) *
-              (static_cast<std::size_t>(lo.y) + static_cast<std::size_t>(m.dims.height) * lo.z);
+              (static_cast<std::size_t>(lo.y) +
+               static_cast<std::size_t>(m.dims.height) * static_cast<std::size_t>(lo.z));
       EXPECT_EQ(got[i], 0) << "cell reported twice";
       got[i] = 1;
     }

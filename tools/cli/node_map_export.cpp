@@ -49,7 +49,8 @@ std::vector<std::uint8_t> node_map_bytes(const Scenario& s) {
           for (std::int32_t x = lo.x; x <= hi.x; ++x) {
             blocked[static_cast<std::size_t>(x) +
                     static_cast<std::size_t>(d.width) *
-                        (static_cast<std::size_t>(y) + static_cast<std::size_t>(d.height) * z)] = 1;
+                        (static_cast<std::size_t>(y) +
+                         static_cast<std::size_t>(d.height) * static_cast<std::size_t>(z))] = 1;
           }
         }
       }
