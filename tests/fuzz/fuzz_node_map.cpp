@@ -98,9 +98,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size >= kNodeMapHeaderBytes + 4U && size < (1U << 24U)) {
     std::vector<std::uint8_t> c(data, data + size);  // exactly size bytes: ASan sees overreads
     const auto total = static_cast<std::uint32_t>(size);
-    for (int k = 0; k < 4; ++k) c[8 + k] = static_cast<std::uint8_t>(total >> (8 * k));
+    for (std::size_t k = 0; k < 4U; ++k) c[8U + k] = static_cast<std::uint8_t>(total >> (8U * k));
     const std::uint32_t crc = node_map_crc32(c.data(), size - 4U);
-    for (int k = 0; k < 4; ++k) c[size - 4 + k] = static_cast<std::uint8_t>(crc >> (8 * k));
+    for (std::size_t k = 0; k < 4U; ++k) {
+      c[size - 4U + k] = static_cast<std::uint8_t>(crc >> (8U * k));
+    }
     parse_one(c.data(), c.size());
   }
   return 0;

@@ -187,7 +187,7 @@ TEST(NodeMap, RandomRoundTrips) {
     EXPECT_EQ(m.goal, r.in.goal);
     const CostParams& a = m.params;
     const CostParams& b = r.in.params;
-    EXPECT_EQ(std::memcmp(&a.c, &b.c, sizeof a.c), 0);
+    EXPECT_EQ(a.c, b.c);
     EXPECT_EQ(a.r_min, b.r_min);
     EXPECT_EQ(a.r_max, b.r_max);
     EXPECT_EQ(a.k, b.k);

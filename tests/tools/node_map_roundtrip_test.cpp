@@ -71,8 +71,11 @@ Plan plan(P& p, const Cell& start, const Cell& goal) {
 
 void expect_same(const Plan& a, const Plan& b, const std::string& what) {
   EXPECT_EQ(a.status, b.status) << what;
-  EXPECT_EQ(std::memcmp(&a.cost, &b.cost, sizeof a.cost), 0)
-      << what << ": cost " << a.cost << " vs " << b.cost;
+  std::uint64_t bits_a = 0;
+  std::uint64_t bits_b = 0;
+  std::memcpy(&bits_a, &a.cost, sizeof bits_a);
+  std::memcpy(&bits_b, &b.cost, sizeof bits_b);
+  EXPECT_EQ(bits_a, bits_b) << what << ": cost " << a.cost << " vs " << b.cost;
   ASSERT_EQ(a.path.size(), b.path.size()) << what;
   for (std::size_t k = 0; k < a.path.size(); ++k)
     EXPECT_EQ(a.path[k], b.path[k]) << what << " " << k;

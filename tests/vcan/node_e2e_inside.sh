@@ -1,5 +1,6 @@
 #!/bin/bash
-# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME [SIM_BINARY MISSION.json|- - [SOAK_SECONDS]]]
+# node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME [SIM_BINARY MISSION.json|- -
+#                   [SOAK_SECONDS [SOAK_MAP]]]]
 #
 # Runs inside the vcan VM (tests/vcan/run_in_qemu.sh) or on any Linux box
 # with a CAN interface up. Starts auvplan-node on IFNAME with the scenario,
@@ -11,8 +12,10 @@
 # With SIM_BINARY and MISSION (not "-") it then runs one node + sim mission
 # in the same VM (sim_mission_inside.sh); then a soak of SOAK_SECONDS
 # (default 20) under a cangen flood, checked by node_soak_check.py (RSS
-# flat, counters moving, plans coming). Each part runs whatever the one
-# before said; the script fails if any failed.
+# flat, counters moving, plans coming); the soak's node loads SOAK_MAP
+# (default SCENARIO), e.g. the scenario's node map (docs/node.md, "Node
+# maps"), recognised by its magic. Each part runs whatever the one before
+# said; the script fails if any failed.
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
@@ -108,6 +111,7 @@ fi
 # vcan_testing.md), the Goal switched every 1.5 s so that plans keep coming.
 # VmRSS/RssAnon sampled from /proc at each Goal switch (shell builtins only).
 soak_s="${6:-20}"
+soak_map=$(realpath "${7:-$scenario}")
 soak_dump="$work/soak_candump.log"
 soak_log="$work/soak_node.log"
 soak_mem="$work/soak_mem.txt"
@@ -116,7 +120,7 @@ vcan_show "soak memory samples" "$soak_mem"
 vcan_note "soak: ${soak_s}s under a cangen flood"
 need_cmds cangen timeout
 candump_start "$ifname,18A00020:1FFFFFF0,18A00013:1FFFFFFF,18DA0F00:1FFFFF00" "$soak_dump"
-"$bin" --can "$ifname" --scenario "$scenario" --tick-ms 10 --stale-ms 3600000 >"$soak_log" 2>&1 &
+"$bin" --can "$ifname" --scenario "$soak_map" --tick-ms 10 --stale-ms 3600000 >"$soak_log" 2>&1 &
 node_pid=$!
 vcan_track "$node_pid"
 wait_for "$soak_log" "node: plan 1," 300 "$node_pid" || fail "soak: no first plan"
