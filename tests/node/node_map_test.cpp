@@ -95,7 +95,7 @@ std::uint32_t get_u32(const std::vector<std::uint8_t>& b, std::size_t at) {
          (static_cast<std::uint32_t>(b[at + 3]) << 24U);
 }
 void put_u32(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8 * k));
+  for (std::size_t k = 0; k < 4U; ++k) b[at + k] = static_cast<std::uint8_t>(v >> (8U * k));
 }
 // Recomputes total_bytes and the CRC after an edit, so that the edit itself
 // is what the parser sees.
@@ -205,7 +205,9 @@ TEST(NodeMap, RandomRoundTrips) {
     if (r.in.current != nullptr) {
       for (std::uint32_t i = 0; i < m.cells(); ++i) {
         const Vec3 w = node_map_current(m, i);
-        for (int k = 0; k < 3; ++k) ASSERT_EQ(w[k], r.current[3 * i + k] * 0.001);
+        for (int k = 0; k < 3; ++k) {
+          ASSERT_EQ(w[k], r.current[3U * i + static_cast<std::uint32_t>(k)] * 0.001);
+        }
       }
     } else {
       EXPECT_EQ(m.current, nullptr);
@@ -400,7 +402,8 @@ TEST_F(NodeMapBad, CostRecords) {
 }
 
 TEST_F(NodeMapBad, Obstacles) {
-  const std::uint32_t cells = static_cast<std::uint32_t>(r2_.in.dims.width) * r2_.in.dims.height;
+  const std::uint32_t cells = static_cast<std::uint32_t>(r2_.in.dims.width) *
+                              static_cast<std::uint32_t>(r2_.in.dims.height);
   auto with_obst = [this](const std::vector<std::uint8_t>& payload) {
     std::vector<std::uint8_t> c = map2_;
     set_section(c, "OBST", payload);
