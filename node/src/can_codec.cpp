@@ -25,6 +25,10 @@ static_assert(static_cast<std::int64_t>(BusState::kBusOff) == dbc::kDiagnosticsT
 static_assert(dbc::kVehiclePositionCellX.raw_max == kCanMaxCellXY);
 static_assert(dbc::kVehiclePositionCellZ.raw_max == kCanMaxCellZ);
 static_assert(std::is_trivially_copyable_v<InboundMessage>);
+static_assert(dbc::kVehiclePositionLocalEast.raw_min * 0.25 == kCanLocalMinM);
+static_assert(dbc::kVehiclePositionLocalEast.raw_max * 0.25 == kCanLocalMaxM);
+static_assert(dbc::kVehiclePositionLocalDepth.raw_max * 0.5 == kCanMaxDepthM);
+static_assert(dbc::kGoalLocalEast.raw_max == dbc::kVehiclePositionLocalEast.raw_max);
 
 // Builds a payload; the first field that does not fit marks the frame bad.
 class Packer {
@@ -68,6 +72,23 @@ class Packer {
       // NOLINTEND(bugprone-incorrect-roundings)
     }
     put_signal_raw(data_, spec, raw);
+  }
+
+  // physical -> nearest raw step (halves away from zero), rejected (not
+  // clamped) when it falls outside the DBC range; NaN and inf are rejected.
+  void put_physical_strict(const SignalSpec& spec, double physical) noexcept {
+    const double scaled = (physical - spec.offset) / spec.factor;
+    const auto lo = static_cast<double>(spec.raw_min);
+    const auto hi = static_cast<double>(spec.raw_max);
+    if (!(scaled >= lo - 1.0 && scaled <= hi + 1.0)) {  // NaN too; keeps the cast defined
+      ok_ = false;
+      return;
+    }
+    // NOLINTBEGIN(bugprone-incorrect-roundings)
+    const std::int64_t raw = scaled >= 0.0 ? static_cast<std::int64_t>(scaled + 0.5)
+                                           : -static_cast<std::int64_t>(-scaled + 0.5);
+    // NOLINTEND(bugprone-incorrect-roundings)
+    put(spec, raw);
   }
 
   void reject() noexcept { ok_ = false; }
@@ -173,6 +194,27 @@ void put_cell(Packer& p, const CanCell& c, const SignalSpec& x, const SignalSpec
 [[nodiscard]] std::int64_t as_raw(PlannerState v) noexcept { return static_cast<std::int64_t>(v); }
 [[nodiscard]] std::int64_t as_raw(BusState v) noexcept { return static_cast<std::int64_t>(v); }
 
+// East, north, depth of a local-metres message (same layout in both).
+void put_local(Packer& p, double east, double north, double depth, const SignalSpec& se,
+               const SignalSpec& sn, const SignalSpec& sd) noexcept {
+  p.put_physical_strict(se, east);
+  p.put_physical_strict(sn, north);
+  p.put_physical_strict(sd, depth);
+}
+
+// Course in [0, 360) -> nearest 6-degree step; 360 after rounding wraps to 0.
+void put_course(Packer& p, double course_deg) noexcept {
+  if (!(course_deg >= 0.0 && course_deg < 360.0)) {
+    p.reject();
+    return;
+  }
+  const SignalSpec& spec = dbc::kVehiclePositionLocalCourse;
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings): course_deg >= 0 here
+  std::int64_t raw = static_cast<std::int64_t>(course_deg / spec.factor + 0.5);
+  if (raw > spec.raw_max) raw = 0;
+  p.put(spec, raw);
+}
+
 [[nodiscard]] std::size_t index_of(MessageKind kind) noexcept {
   const auto i = static_cast<std::size_t>(kind);
   AUVPLAN_ASSERT(i < kMessageKindCount);
@@ -198,6 +240,8 @@ constexpr MessageInfo kMessages[kMessageKindCount] = {
     {dbc::kDiagnosticsDropsId, "DiagnosticsDrops"},
     {dbc::kDiagnosticsPlannerId, "DiagnosticsPlanner"},
     {dbc::kDiagnosticsTxId, "DiagnosticsTx"},
+    {dbc::kVehiclePositionLocalId, "VehiclePositionLocal"},
+    {dbc::kGoalLocalId, "GoalLocal"},
 };
 
 }  // namespace
@@ -319,6 +363,24 @@ EncodeStatus encode(const DiagnosticsTxMsg& msg, CanFrame& frame) noexcept {
   p.put_wrapping(dbc::kDiagnosticsTxBusOffCount, msg.bus_off_count);
   p.put(dbc::kDiagnosticsTxCounter, msg.counter);
   return p.finish(dbc::kDiagnosticsTxId, frame);
+}
+
+EncodeStatus encode(const VehiclePositionLocalMsg& msg, CanFrame& frame) noexcept {
+  Packer p;
+  put_local(p, msg.east_m, msg.north_m, msg.depth_m, dbc::kVehiclePositionLocalEast,
+            dbc::kVehiclePositionLocalNorth, dbc::kVehiclePositionLocalDepth);
+  put_course(p, msg.course_deg);
+  p.put(dbc::kVehiclePositionLocalCourseValid, msg.course_valid ? 1 : 0);
+  p.put(dbc::kVehiclePositionLocalCounter, msg.counter);
+  return p.finish(dbc::kVehiclePositionLocalId, frame);
+}
+
+EncodeStatus encode(const GoalLocalMsg& msg, CanFrame& frame) noexcept {
+  Packer p;
+  put_local(p, msg.east_m, msg.north_m, msg.depth_m, dbc::kGoalLocalEast, dbc::kGoalLocalNorth,
+            dbc::kGoalLocalDepth);
+  p.put(dbc::kGoalLocalCounter, msg.counter);
+  return p.finish(dbc::kGoalLocalId, frame);
 }
 
 // ---- decode -------------------------------------------------------------------
@@ -548,6 +610,45 @@ DecodeStatus decode(const CanFrame& frame, DiagnosticsTxMsg& msg) noexcept {
   return DecodeStatus::kOk;
 }
 
+DecodeStatus decode(const CanFrame& frame, VehiclePositionLocalMsg& msg) noexcept {
+  const DecodeStatus s =
+      check_frame(frame, dbc::kVehiclePositionLocalId, dbc::kVehiclePositionLocalUsedBits);
+  if (s != DecodeStatus::kOk) {
+    return s;
+  }
+  Unpacker u(frame);
+  VehiclePositionLocalMsg out;
+  out.east_m = u.get_double(dbc::kVehiclePositionLocalEast);
+  out.north_m = u.get_double(dbc::kVehiclePositionLocalNorth);
+  out.depth_m = u.get_double(dbc::kVehiclePositionLocalDepth);
+  out.course_deg = u.get_double(dbc::kVehiclePositionLocalCourse);
+  out.course_valid = u.get<std::uint8_t>(dbc::kVehiclePositionLocalCourseValid) != 0U;
+  out.counter = u.get<std::uint8_t>(dbc::kVehiclePositionLocalCounter);
+  if (!u.ok()) {
+    return DecodeStatus::kOutOfRange;
+  }
+  msg = out;
+  return DecodeStatus::kOk;
+}
+
+DecodeStatus decode(const CanFrame& frame, GoalLocalMsg& msg) noexcept {
+  const DecodeStatus s = check_frame(frame, dbc::kGoalLocalId, dbc::kGoalLocalUsedBits);
+  if (s != DecodeStatus::kOk) {
+    return s;
+  }
+  Unpacker u(frame);
+  GoalLocalMsg out;
+  out.east_m = u.get_double(dbc::kGoalLocalEast);
+  out.north_m = u.get_double(dbc::kGoalLocalNorth);
+  out.depth_m = u.get_double(dbc::kGoalLocalDepth);
+  out.counter = u.get<std::uint8_t>(dbc::kGoalLocalCounter);
+  if (!u.ok()) {
+    return DecodeStatus::kOutOfRange;
+  }
+  msg = out;
+  return DecodeStatus::kOk;
+}
+
 // ---- dispatch -------------------------------------------------------------------
 
 DecodeStatus decode_inbound(const CanFrame& frame, InboundMessage& out) noexcept {
@@ -611,6 +712,26 @@ DecodeStatus decode_inbound(const CanFrame& frame, InboundMessage& out) noexcept
       }
       break;
     }
+    case dbc::kVehiclePositionLocalId: {
+      VehiclePositionLocalMsg m;
+      s = decode(frame, m);
+      if (s == DecodeStatus::kOk) {
+        out.kind = MessageKind::kVehiclePositionLocal;
+        out.counter = m.counter;
+        out.msg.position_local = m;
+      }
+      break;
+    }
+    case dbc::kGoalLocalId: {
+      GoalLocalMsg m;
+      s = decode(frame, m);
+      if (s == DecodeStatus::kOk) {
+        out.kind = MessageKind::kGoalLocal;
+        out.counter = m.counter;
+        out.msg.goal_local = m;
+      }
+      break;
+    }
     default: break;
   }
   return s;
@@ -621,7 +742,7 @@ std::uint32_t message_id(MessageKind kind) noexcept { return kMessages[index_of(
 const char* message_name(MessageKind kind) noexcept { return kMessages[index_of(kind)].name; }
 
 bool message_kind_from_id(std::uint32_t id, MessageKind& kind) noexcept {
-  for (std::size_t i = 0; i < kMessageKindCount; ++i) {  // 12 entries
+  for (std::size_t i = 0; i < kMessageKindCount; ++i) {  // 14 entries
     if (kMessages[i].id == id) {
       kind = static_cast<MessageKind>(i);
       return true;

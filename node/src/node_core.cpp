@@ -71,10 +71,47 @@ bool advance(const ObstacleBox& b, Cell& at) noexcept {
 
 double abs_d(double v) noexcept { return v < 0.0 ? -v : v; }
 
+// Nearest integer to q, halves up, when it lies in [0, n); NaN is outside.
+// Exact: the fraction q - trunc(q) of a double below 2^31 is exact.
+bool local_round_axis(double q, std::int32_t n, std::int32_t& out) noexcept {
+  if (!(q >= -0.5 && q < static_cast<double>(n) - 0.5)) return false;
+  if (q < 0.0) {
+    out = 0;
+    return true;
+  }
+  const auto i = static_cast<std::int32_t>(q);
+  out = q - static_cast<double>(i) >= 0.5 ? i + 1 : i;
+  return true;
+}
+
+// > 0 and finite (false for NaN and inf), without <cmath>.
+bool local_positive(double v) noexcept { return v > 0.0 && v <= 1.0e300; }
+bool local_finite(double v) noexcept { return v >= -1.0e300 && v <= 1.0e300; }
+
+// The horizontal move nearest to a course (degrees clockwise from north,
+// [0, 360)): sector k of 45 degrees, N, NE, E, ... as (dx east, dy north).
+constexpr std::int8_t kLocalCourseMoves[8][2] = {{0, 1},  {1, 1},   {1, 0},  {1, -1},
+                                                 {0, -1}, {-1, -1}, {-1, 0}, {-1, 1}};
+
 enum StatusSlot : std::uint8_t { kSlotHeartbeat, kSlotRx, kSlotDrops, kSlotPlanner, kSlotTx };
 constexpr int kSlotCount = 5;
 
 }  // namespace
+
+bool local_to_cell(const NodeGeo& geo, const Dims& dims, int dim, double east_m, double north_m,
+                   double depth_m, Cell& out) noexcept {
+  if (!geo.valid || !local_positive(geo.cell_size) || !local_finite(geo.z0_depth)) return false;
+  Cell c;
+  if (!local_round_axis(east_m / geo.cell_size, dims.width, c.x)) return false;
+  if (!local_round_axis(north_m / geo.cell_size, dims.height, c.y)) return false;
+  c.z = 0;
+  if (dim != 2) {
+    if (!local_positive(geo.depth_step)) return false;
+    if (!local_round_axis((depth_m - geo.z0_depth) / geo.depth_step, dims.depth, c.z)) return false;
+  }
+  out = c;
+  return true;
+}
 
 const char* planner_state_name(PlannerState state) noexcept {
   switch (state) {
@@ -142,6 +179,11 @@ std::size_t NodeCore::bytes_required(const Dims& d) noexcept {
 
 Status NodeCore::init(Arena& arena, const Dims& dims, int dim, const PlannerOps& ops,
                       const WorkCosts& costs) noexcept {
+  const NodeGeo& g = config_.geo;
+  if (g.valid && (!local_positive(g.cell_size) || !local_positive(g.depth_step) ||
+                  !local_finite(g.z0_depth))) {
+    return Status::kInvalidArgument;
+  }
   dims_ = dims;
   dim_ = dim;
   ops_ = ops;
@@ -315,7 +357,8 @@ void NodeCore::ingest(const hal::RxFrame& rx, std::uint64_t now) noexcept {
     if (message_kind_from_id(frame.id, kind) &&
         (kind == MessageKind::kCommand || kind == MessageKind::kVehiclePosition ||
          kind == MessageKind::kObstacleReport || kind == MessageKind::kGoal ||
-         kind == MessageKind::kCurrentMeasurement)) {
+         kind == MessageKind::kCurrentMeasurement || kind == MessageKind::kVehiclePositionLocal ||
+         kind == MessageKind::kGoalLocal)) {
       ++stats_.frames_malformed;
     } else {
       ++stats_.frames_dropped;
@@ -323,14 +366,92 @@ void NodeCore::ingest(const hal::RxFrame& rx, std::uint64_t now) noexcept {
     }
     return;
   }
+  const MessageKind rx_kind = m.kind;  // local frames keep their own counter sequence
+  if (!localise(m)) return;
   if (!in_range(m)) {
     ++stats_.frames_malformed;
     ++stats_.out_of_range;
     return;
   }
-  const CounterCheck cc = rx_counters_.check(m.kind, m.counter);
+  const CounterCheck cc = rx_counters_.check(rx_kind, m.counter);
   if (cc == CounterCheck::kJump || cc == CounterCheck::kRepeated) ++stats_.counter_jumps;
   slot(m, stamp(rx, now));
+}
+
+// A local-metres message becomes the cell message it stands for (nearest
+// cell centre, local_to_cell), so that everything after this is shared.
+// Without a georeference: frames_malformed + unsupported; outside the grid:
+// frames_malformed + out_of_range. Rejections are logged (warn) at the 1st,
+// 2nd, 4th, 8th, ... one, so a sender at 10 Hz cannot flood the log. O(1).
+bool NodeCore::localise(InboundMessage& m) noexcept {
+  if (m.kind != MessageKind::kVehiclePositionLocal && m.kind != MessageKind::kGoalLocal) {
+    return true;
+  }
+  const bool position = m.kind == MessageKind::kVehiclePositionLocal;
+  double e = 0.0;
+  double n = 0.0;
+  double d = 0.0;
+  if (position) {
+    e = m.msg.position_local.east_m;
+    n = m.msg.position_local.north_m;
+    d = m.msg.position_local.depth_m;
+  } else {
+    e = m.msg.goal_local.east_m;
+    n = m.msg.goal_local.north_m;
+    d = m.msg.goal_local.depth_m;
+  }
+  Cell c;
+  if (!config_.geo.valid || !local_to_cell(config_.geo, dims_, dim_, e, n, d, c) ||
+      c.x > 0xFFFF || c.y > 0xFFFF || c.z > 0xFFFF) {
+    ++stats_.frames_malformed;
+    if (config_.geo.valid) {
+      ++stats_.out_of_range;
+    } else {
+      ++stats_.unsupported;
+    }
+    ++local_rejects_;
+    if ((local_rejects_ & (local_rejects_ - 1U)) == 0U) {  // a power of two
+      LogLine line;
+      line.str("node: ").str(message_name(m.kind)).str(" rejected (");
+      if (config_.geo.valid) {
+        // whole metres, saturated to the int32 range for the log only
+        auto metres = [](double v) {
+          if (!(v > -2.0e9)) return std::int32_t{-2000000000};
+          if (v > 2.0e9) return std::int32_t{2000000000};
+          return static_cast<std::int32_t>(v);
+        };
+        line.str("outside the grid: east,north,depth m ").cell(Cell{metres(e), metres(n), metres(d)});
+      } else {
+        line.str("the node has no georeference");
+      }
+      line.str("), ").num(local_rejects_).str(" so far");
+      log_line(hal::LogLevel::kWarn, line);
+    }
+    return false;
+  }
+  const CanCell cell{static_cast<std::uint16_t>(c.x), static_cast<std::uint16_t>(c.y),
+                     static_cast<std::uint16_t>(c.z)};
+  if (position) {
+    const VehiclePositionLocalMsg& p = m.msg.position_local;
+    VehiclePositionMsg out;
+    out.cell = cell;
+    if (p.course_valid && p.course_deg >= 0.0 && p.course_deg < 360.0) {
+      // course = 6 * raw is never on a sector boundary (22.5 + 45 k)
+      const auto k = static_cast<unsigned>(p.course_deg / 45.0 + 0.5) % 8U;
+      out.heading_dx = kLocalCourseMoves[k][0];
+      out.heading_dy = kLocalCourseMoves[k][1];
+    }
+    out.counter = p.counter;
+    m.kind = MessageKind::kVehiclePosition;
+    m.msg.position = out;
+  } else {
+    GoalMsg out;
+    out.cell = cell;
+    out.counter = m.msg.goal_local.counter;
+    m.kind = MessageKind::kGoal;
+    m.msg.goal = out;
+  }
+  return true;
 }
 
 // Cells must lie in the planner's grid (the codec only checks the bus

@@ -28,7 +28,9 @@ constexpr MessageKind kKinds[] = {MessageKind::kCommand,
                                   MessageKind::kDiagnosticsRx,
                                   MessageKind::kDiagnosticsDrops,
                                   MessageKind::kDiagnosticsPlanner,
-                                  MessageKind::kDiagnosticsTx};
+                                  MessageKind::kDiagnosticsTx,
+                                  MessageKind::kVehiclePositionLocal,
+                                  MessageKind::kGoalLocal};
 constexpr unsigned kKindCount = sizeof kKinds / sizeof kKinds[0];
 static_assert(kKindCount == kMessageKindCount, "every message");
 
@@ -112,6 +114,21 @@ void check_inbound(const CanFrame& f) {
         AUVPLAN_FUZZ_CHECK(v == v && v >= -5.13F && v <= 5.12F);
       break;
     }
+    case MessageKind::kVehiclePositionLocal: {
+      const VehiclePositionLocalMsg& p = out.msg.position_local;
+      AUVPLAN_FUZZ_CHECK(p.east_m >= kCanLocalMinM && p.east_m <= kCanLocalMaxM);
+      AUVPLAN_FUZZ_CHECK(p.north_m >= kCanLocalMinM && p.north_m <= kCanLocalMaxM);
+      AUVPLAN_FUZZ_CHECK(p.depth_m >= 0.0 && p.depth_m <= kCanMaxDepthM);
+      AUVPLAN_FUZZ_CHECK(p.course_deg >= 0.0 && p.course_deg < 360.0);
+      break;
+    }
+    case MessageKind::kGoalLocal: {
+      const GoalLocalMsg& g = out.msg.goal_local;
+      AUVPLAN_FUZZ_CHECK(g.east_m >= kCanLocalMinM && g.east_m <= kCanLocalMaxM);
+      AUVPLAN_FUZZ_CHECK(g.north_m >= kCanLocalMinM && g.north_m <= kCanLocalMaxM);
+      AUVPLAN_FUZZ_CHECK(g.depth_m >= 0.0 && g.depth_m <= kCanMaxDepthM);
+      break;
+    }
     case MessageKind::kCommand: break;
     default: AUVPLAN_FUZZ_FAIL("decode_inbound accepted an outbound message");
   }
@@ -137,6 +154,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     round_trip<DiagnosticsDropsMsg>(f);
     round_trip<DiagnosticsPlannerMsg>(f);
     round_trip<DiagnosticsTxMsg>(f);
+    round_trip<VehiclePositionLocalMsg>(f);
+    round_trip<GoalLocalMsg>(f);
     MessageKind k = MessageKind::kCommand;
     if (message_kind_from_id(f.id, k)) (void)tracker.check(k, f.data[7]);
   }

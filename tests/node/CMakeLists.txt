@@ -63,6 +63,8 @@ endif()
 auvplan_node_test(test_planner_node planner_node_test.cpp)
 # Real-time regressions (slots, sliced clear, current dead-band, RX stamps).
 auvplan_node_test(test_node_realtime node_realtime_test.cpp)
+# VehiclePositionLocal / GoalLocal: local metres -> cells with NodeConfig::geo.
+auvplan_node_test(test_node_local node_local_test.cpp)
 
 # No allocation after start-up (tests/support/counting_alloc.h; own main()).
 add_executable(test_node_alloc node_alloc_test.cpp test_panic.cpp)

@@ -1,7 +1,9 @@
 // Codec behaviour: round trips, golden bytes, malformed frames, counters.
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <limits>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -533,6 +535,183 @@ TEST(TxCounters, CountsModulo16PerMessage) {
   }
   EXPECT_EQ(tx.next(MessageKind::kWaypoint), 0);
   EXPECT_EQ(tx.next(MessageKind::kHeartbeat), 0);
+}
+
+// ---- local metres (VehiclePositionLocal, GoalLocal) ---------------------------
+
+TEST(CanCodecLocal, GoldenBytes) {
+  VehiclePositionLocalMsg p;
+  p.east_m = 1.25;    // raw 5 @0
+  p.north_m = -0.5;   // raw -2 @20 (20-bit two's complement)
+  p.depth_m = 10.5;   // raw 21 @40
+  p.course_deg = 90;  // raw 15 @53
+  p.course_valid = true;
+  p.counter = 3;
+  CanFrame f;
+  ASSERT_EQ(encode(p, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x18A00015U);
+  EXPECT_EQ(f.len, 8);
+  EXPECT_EQ(load_le64(f.data), 0x39E015FFFFE00005ULL);
+
+  GoalLocalMsg g{-1.0, kCanLocalMaxM, kCanMaxDepthM, 15};
+  ASSERT_EQ(encode(g, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.id, 0x18A00016U);
+  EXPECT_EQ(load_le64(f.data), 0xF01FFF7FFFFFFFFCULL);
+  GoalLocalMsg back;
+  ASSERT_EQ(decode(f, back), DecodeStatus::kOk);
+  EXPECT_EQ(back.east_m, -1.0);
+  EXPECT_EQ(back.north_m, kCanLocalMaxM);
+  EXPECT_EQ(back.depth_m, kCanMaxDepthM);
+  EXPECT_EQ(back.counter, 15);
+}
+
+TEST(CanCodecLocal, RoundTripsToTheNearestStep) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> metres(kCanLocalMinM + 1.0, kCanLocalMaxM - 1.0);
+  std::uniform_real_distribution<double> depth(0.0, kCanMaxDepthM);
+  std::uniform_real_distribution<double> course(0.0, 360.0);
+  CanFrame f;
+  for (int i = 0; i < 2000; ++i) {
+    VehiclePositionLocalMsg p;
+    p.east_m = metres(rng);
+    p.north_m = metres(rng);
+    p.depth_m = depth(rng);
+    p.course_deg = course(rng);
+    p.course_valid = (i % 3) != 0;
+    p.counter = static_cast<std::uint8_t>(i % 16);
+    ASSERT_EQ(encode(p, f), EncodeStatus::kOk);
+    VehiclePositionLocalMsg q;
+    ASSERT_EQ(decode(f, q), DecodeStatus::kOk);
+    EXPECT_LE(std::fabs(q.east_m - p.east_m), 0.125);
+    EXPECT_LE(std::fabs(q.north_m - p.north_m), 0.125);
+    EXPECT_LE(std::fabs(q.depth_m - p.depth_m), 0.25);
+    // course error on the circle, half a 6-degree step at most
+    const double dc = std::fabs(q.course_deg - p.course_deg);
+    EXPECT_LE(std::min(dc, 360.0 - dc), 3.0 + 1e-9) << p.course_deg;
+    EXPECT_EQ(q.course_valid, p.course_valid);
+    EXPECT_EQ(q.counter, p.counter);
+    // decoded values are exact steps: a second trip is the identity
+    CanFrame again;
+    ASSERT_EQ(encode(q, again), EncodeStatus::kOk);
+    EXPECT_EQ(load_le64(again.data), load_le64(f.data));
+
+    GoalLocalMsg g{p.north_m, p.east_m, p.depth_m, p.counter};
+    ASSERT_EQ(encode(g, f), EncodeStatus::kOk);
+    GoalLocalMsg h;
+    ASSERT_EQ(decode(f, h), DecodeStatus::kOk);
+    EXPECT_LE(std::fabs(h.east_m - g.east_m), 0.125);
+    EXPECT_LE(std::fabs(h.north_m - g.north_m), 0.125);
+    EXPECT_LE(std::fabs(h.depth_m - g.depth_m), 0.25);
+    EXPECT_EQ(h.counter, g.counter);
+  }
+}
+
+TEST(CanCodecLocal, EncodeRejectsValuesOutsideTheRangeInsteadOfClamping) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  auto pos_ok = [](double e, double n, double d, double c) {
+    VehiclePositionLocalMsg p;
+    p.east_m = e;
+    p.north_m = n;
+    p.depth_m = d;
+    p.course_deg = c;
+    p.course_valid = true;
+    CanFrame f;
+    f.data[0] = 0xAA;
+    const EncodeStatus s = encode(p, f);
+    if (s != EncodeStatus::kOk) {
+      EXPECT_EQ(f.data[0], 0xAA);  // untouched
+    }
+    return s == EncodeStatus::kOk;
+  };
+  EXPECT_TRUE(pos_ok(kCanLocalMinM, kCanLocalMaxM, 0.0, 0.0));
+  EXPECT_TRUE(pos_ok(kCanLocalMaxM + 0.12, 0, 0, 0));  // rounds to the last step
+  EXPECT_FALSE(pos_ok(kCanLocalMaxM + 0.13, 0, 0, 0));
+  EXPECT_FALSE(pos_ok(kCanLocalMinM - 0.13, 0, 0, 0));
+  EXPECT_FALSE(pos_ok(0, kCanLocalMaxM + 0.25, 0, 0));
+  EXPECT_FALSE(pos_ok(1.0e12, 0, 0, 0));
+  EXPECT_FALSE(pos_ok(0, -inf, 0, 0));
+  EXPECT_FALSE(pos_ok(nan, 0, 0, 0));
+  EXPECT_TRUE(pos_ok(0, 0, -0.2, 0));  // rounds to depth 0
+  EXPECT_FALSE(pos_ok(0, 0, -0.25, 0));
+  EXPECT_FALSE(pos_ok(0, 0, kCanMaxDepthM + 0.25, 0));
+  EXPECT_FALSE(pos_ok(0, 0, nan, 0));
+  EXPECT_FALSE(pos_ok(0, 0, 0, -0.1));
+  EXPECT_FALSE(pos_ok(0, 0, 0, 360.0));
+  EXPECT_FALSE(pos_ok(0, 0, 0, nan));
+  // a course that rounds to 360 goes out as 0
+  VehiclePositionLocalMsg p;
+  p.course_deg = 357.5;
+  CanFrame f;
+  ASSERT_EQ(encode(p, f), EncodeStatus::kOk);
+  ASSERT_EQ(decode(f, p), DecodeStatus::kOk);
+  EXPECT_EQ(p.course_deg, 0.0);
+  GoalLocalMsg g{0.0, 0.0, 0.0, 16};  // counter too big
+  EXPECT_EQ(encode(g, f), EncodeStatus::kOutOfRange);
+  g = GoalLocalMsg{nan, 0.0, 0.0, 0};
+  EXPECT_EQ(encode(g, f), EncodeStatus::kOutOfRange);
+  g = GoalLocalMsg{0.0, 0.0, -1.0, 0};
+  EXPECT_EQ(encode(g, f), EncodeStatus::kOutOfRange);
+}
+
+TEST(CanCodecLocal, DecodeRejectsCourseOutOfRangeReservedBitsAndLength) {
+  // Course raw 60..63 (bits 53..58) are outside the DBC range.
+  for (std::uint64_t raw = 0; raw < 64; ++raw) {
+    const CanFrame f = frame_with(0x18A00015U, raw << 53U);
+    VehiclePositionLocalMsg p;
+    EXPECT_EQ(decode(f, p), raw < 60 ? DecodeStatus::kOk : DecodeStatus::kOutOfRange) << raw;
+  }
+  // GoalLocal: bits 53..59 are reserved.
+  for (unsigned bit = 0; bit < 64; ++bit) {
+    const CanFrame f = frame_with(0x18A00016U, std::uint64_t{1} << bit);
+    GoalLocalMsg g;
+    const bool reserved = bit >= 53 && bit < 60;
+    EXPECT_EQ(decode(f, g), reserved ? DecodeStatus::kOutOfRange : DecodeStatus::kOk) << bit;
+  }
+  // Every bit of VehiclePositionLocal is a signal bit.
+  for (unsigned bit = 0; bit < 64; ++bit) {
+    const CanFrame f = frame_with(0x18A00015U, std::uint64_t{1} << bit);
+    VehiclePositionLocalMsg p;
+    EXPECT_EQ(decode(f, p), DecodeStatus::kOk) << bit;
+  }
+  CanFrame f = frame_with(0x18A00016U, 0);
+  f.len = 7;
+  GoalLocalMsg g;
+  EXPECT_EQ(decode(f, g), DecodeStatus::kWrongLength);
+  f = frame_with(0x18A00016U, 0);
+  VehiclePositionLocalMsg p;
+  EXPECT_EQ(decode(f, p), DecodeStatus::kWrongId);
+  f.flags = 0;
+  EXPECT_EQ(decode(f, g), DecodeStatus::kNotExtended);
+}
+
+TEST(CanCodecLocal, DecodeInboundAndNames) {
+  VehiclePositionLocalMsg p;
+  p.east_m = -3.5;
+  p.north_m = 7.25;
+  p.depth_m = 2.0;
+  p.course_deg = 354.0;
+  p.course_valid = true;
+  p.counter = 9;
+  CanFrame f;
+  ASSERT_EQ(encode(p, f), EncodeStatus::kOk);
+  InboundMessage in;
+  ASSERT_EQ(decode_inbound(f, in), DecodeStatus::kOk);
+  EXPECT_EQ(in.kind, MessageKind::kVehiclePositionLocal);
+  EXPECT_EQ(in.counter, 9);
+  EXPECT_EQ(in.msg.position_local.east_m, -3.5);
+  EXPECT_EQ(in.msg.position_local.north_m, 7.25);
+  EXPECT_EQ(in.msg.position_local.course_deg, 354.0);
+  GoalLocalMsg g{100.0, 200.5, 30.5, 4};
+  ASSERT_EQ(encode(g, f), EncodeStatus::kOk);
+  ASSERT_EQ(decode_inbound(f, in), DecodeStatus::kOk);
+  EXPECT_EQ(in.kind, MessageKind::kGoalLocal);
+  EXPECT_EQ(in.msg.goal_local.north_m, 200.5);
+  EXPECT_STREQ(message_name(MessageKind::kVehiclePositionLocal), "VehiclePositionLocal");
+  EXPECT_STREQ(message_name(MessageKind::kGoalLocal), "GoalLocal");
+  MessageKind k = MessageKind::kCommand;
+  ASSERT_TRUE(message_kind_from_id(0x18A00016U, k));
+  EXPECT_EQ(k, MessageKind::kGoalLocal);
 }
 
 }  // namespace

@@ -348,6 +348,43 @@ std::vector<Adapter> adapters() {
                        {"BusOffCount", m.bus_off_count},
                        {"Counter", m.counter}};
       }));
+  // Local metres: random raw steps (0.25 m, 0.5 m, 6 degrees).
+  v.push_back(make_adapter<VehiclePositionLocalMsg>(
+      "VehiclePositionLocal",
+      [](std::mt19937& r) {
+        VehiclePositionLocalMsg m;
+        m.east_m = uniform<double>(r, -524288, 524287) * 0.25;
+        m.north_m = uniform<double>(r, -524288, 524287) * 0.25;
+        m.depth_m = uniform<double>(r, 0, 8191) * 0.5;
+        m.course_deg = uniform<double>(r, 0, 59) * 6.0;
+        m.course_valid = uniform<int>(r, 0, 1) == 1;
+        m.counter = random_counter(r);
+        return m;
+      },
+      [](const VehiclePositionLocalMsg& m) {
+        return Signals{{"East", m.east_m},
+                       {"North", m.north_m},
+                       {"Depth", m.depth_m},
+                       {"Course", m.course_deg},
+                       {"CourseValid", m.course_valid ? 1.0 : 0.0},
+                       {"Counter", m.counter}};
+      }));
+  v.push_back(make_adapter<GoalLocalMsg>(
+      "GoalLocal",
+      [](std::mt19937& r) {
+        GoalLocalMsg m;
+        m.east_m = uniform<double>(r, -524288, 524287) * 0.25;
+        m.north_m = uniform<double>(r, -524288, 524287) * 0.25;
+        m.depth_m = uniform<double>(r, 0, 8191) * 0.5;
+        m.counter = random_counter(r);
+        return m;
+      },
+      [](const GoalLocalMsg& m) {
+        return Signals{{"East", m.east_m},
+                       {"North", m.north_m},
+                       {"Depth", m.depth_m},
+                       {"Counter", m.counter}};
+      }));
   return v;
 }
 

@@ -77,6 +77,27 @@ void position(CanCell c, int dx, int dy, int dz) {
            kv("HeadingDz", dz) + ", " + kv("Counter", m.counter));
 }
 
+void position_local(double east, double north, double depth, double course, bool valid) {
+  VehiclePositionLocalMsg m;
+  m.east_m = east;
+  m.north_m = north;
+  m.depth_m = depth;
+  m.course_deg = course;
+  m.course_valid = valid;
+  m.counter = g_tx.next(MessageKind::kVehiclePositionLocal);
+  emit(MessageKind::kVehiclePositionLocal, must_encode(m),
+       kv("East", east) + ", " + kv("North", north) + ", " + kv("Depth", depth) + ", " +
+           kv("Course", course) + ", " + ks("CourseValid", valid ? "valid" : "invalid") + ", " +
+           kv("Counter", m.counter));
+}
+
+void goal_local(double east, double north, double depth) {
+  GoalLocalMsg m{east, north, depth, g_tx.next(MessageKind::kGoalLocal)};
+  emit(MessageKind::kGoalLocal, must_encode(m),
+       kv("East", east) + ", " + kv("North", north) + ", " + kv("Depth", depth) + ", " +
+           kv("Counter", m.counter));
+}
+
 void command(CommandType type, const char* name) {
   CommandMsg m{type, g_tx.next(MessageKind::kCommand)};
   emit(MessageKind::kCommand, must_encode(m),
@@ -174,5 +195,10 @@ int main(int argc, char** argv) {
   command(CommandType::kReplan, "replan");
   diagnostics(1234, 2, 1, 0, 3, 812, 95);
   diagnostics_tx(481, 0, BusState::kErrorPassive, "error_passive", 1);
+  // The same vehicle and goal in local metres (georeference: 5 m cells,
+  // 2 m layers from 10 m depth): goal (5, 6, 2), vehicle (3, 4, 1) then (4, 4, 1).
+  goal_local(25.0, 30.0, 14.0);
+  position_local(15.25, 19.0, 12.5, 42.0, true);
+  position_local(20.0, 21.5, 12.0, 0.0, false);
   return 0;
 }

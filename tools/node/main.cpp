@@ -45,7 +45,8 @@ constexpr const char* kUsage =
     "Runs the auvplan planner node on a SocketCAN interface (protocol:\n"
     "docs/can_protocol.md, tools/can/auvplan.dbc). The scenario file gives the\n"
     "grid, the static obstacles and the cost parameters; its start and goal are\n"
-    "used until VehiclePosition / Goal frames replace them.\n"
+    "used until VehiclePosition / Goal frames replace them. With a `geo:` block\n"
+    "the node also takes VehiclePositionLocal / GoalLocal in local metres.\n"
     "\n"
     "  --can IFNAME           CAN interface, e.g. vcan0 or can0\n"
     "  --scenario FILE        scenario (YAML or JSON, docs/scenarios.md)\n"
@@ -225,7 +226,9 @@ int run(const cli::Scenario& s, Options o) {
                                node::message_id(node::MessageKind::kVehiclePosition),
                                node::message_id(node::MessageKind::kObstacleReport),
                                node::message_id(node::MessageKind::kGoal),
-                               node::message_id(node::MessageKind::kCurrentMeasurement)};
+                               node::message_id(node::MessageKind::kCurrentMeasurement),
+                               node::message_id(node::MessageKind::kVehiclePositionLocal),
+                               node::message_id(node::MessageKind::kGoalLocal)};
   const port_linux::Status bs = bus.open(o.can.c_str(), ids, sizeof ids / sizeof ids[0]);
   if (!bs.ok()) {
     std::fprintf(stderr, "auvplan-node: can interface '%s': %s\n", o.can.c_str(), bs.message());
@@ -242,6 +245,8 @@ int run(const cli::Scenario& s, Options o) {
   }
   port_linux::MonotonicClock clock;
   port_linux::StderrLog log(o.verbose ? hal::LogLevel::kDebug : hal::LogLevel::kInfo);
+  // The scenario's `geo:` block converts VehiclePositionLocal / GoalLocal.
+  o.node.geo = node::NodeGeo{s.has_geo, s.geo.cell_size, s.geo.depth_step, s.geo.z0_depth};
   auto node = std::make_unique<Node>(bus, clock, log, *planner, o.node);
   std::vector<std::uint8_t> node_memory(Node::bytes_required(*planner));
   Arena node_arena(node_memory.data(), node_memory.size());

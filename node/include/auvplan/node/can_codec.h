@@ -18,6 +18,11 @@ namespace auvplan::node {
 inline constexpr std::uint16_t kCanMaxCellXY = 1023U;
 inline constexpr std::uint16_t kCanMaxCellZ = 511U;
 inline constexpr std::uint8_t kCanCounterModulo = 16U;
+/// Local-metres messages: east/north range (0.25 m steps) and depth range
+/// (0.5 m steps) on the bus.
+inline constexpr double kCanLocalMinM = -131072.0;
+inline constexpr double kCanLocalMaxM = 131071.75;
+inline constexpr double kCanMaxDepthM = 4095.5;
 
 /// Every message of the protocol; also indexes CounterTracker/TxCounters.
 enum class MessageKind : std::uint8_t {
@@ -33,8 +38,10 @@ enum class MessageKind : std::uint8_t {
   kDiagnosticsDrops,
   kDiagnosticsPlanner,
   kDiagnosticsTx,
+  kVehiclePositionLocal,  ///< inbound, local metres (docs/can_protocol.md)
+  kGoalLocal,             ///< inbound, local metres
 };
-inline constexpr std::size_t kMessageKindCount = 12U;
+inline constexpr std::size_t kMessageKindCount = 14U;
 static_assert(kMessageKindCount == dbc::kMessageCount, "MessageKind must list every DBC message");
 
 enum class DecodeStatus : std::uint8_t {
@@ -128,6 +135,28 @@ struct GoalMsg {
   std::uint8_t counter = 0;
 };
 
+/// Vehicle position in local metres of the scenario georeference: east and
+/// north of the origin (the centre of cell 0,0,0) and depth below the
+/// surface. The bus carries east/north in 0.25 m steps over
+/// kCanLocalMinM..kCanLocalMaxM, depth in 0.5 m steps over 0..kCanMaxDepthM,
+/// course in 6 degree steps (0..354, clockwise from north).
+struct VehiclePositionLocalMsg {
+  double east_m = 0.0;
+  double north_m = 0.0;
+  double depth_m = 0.0;
+  double course_deg = 0.0;    ///< [0, 360); sent (and kept) even when !course_valid
+  bool course_valid = false;  ///< false: no heading
+  std::uint8_t counter = 0;
+};
+
+/// Goal in local metres (same signals and steps as VehiclePositionLocalMsg).
+struct GoalLocalMsg {
+  double east_m = 0.0;
+  double north_m = 0.0;
+  double depth_m = 0.0;
+  std::uint8_t counter = 0;
+};
+
 /// Water velocity over ground, m/s, resolution 0.01, range -5.12..5.11.
 struct CurrentMeasurementMsg {
   CanCell cell;  ///< ignored when scope == kUniform
@@ -198,6 +227,10 @@ struct DiagnosticsTxMsg {
 // enum field does not fit (cells, ids, sequence, counter, min > max, NaN).
 // Scaled values (current, cost) are rounded to the nearest step and clamped
 // to the signal range; wrapping/saturating counters are documented per field.
+// Local metres and course are rounded to the nearest step (halves away from
+// zero; a course that rounds to 360 is sent as 0) but never clamped: a value
+// outside its range after rounding, a course outside [0, 360), or NaN is
+// kOutOfRange.
 // decode(): checks flags, ID, DLC, reserved bits and every value's range;
 // on anything but kOk `msg` is left untouched. All O(1).
 
@@ -213,6 +246,8 @@ struct DiagnosticsTxMsg {
 [[nodiscard]] EncodeStatus encode(const DiagnosticsDropsMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsPlannerMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsTxMsg& msg, hal::CanFrame& frame) noexcept;
+[[nodiscard]] EncodeStatus encode(const VehiclePositionLocalMsg& msg, hal::CanFrame& frame) noexcept;
+[[nodiscard]] EncodeStatus encode(const GoalLocalMsg& msg, hal::CanFrame& frame) noexcept;
 
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, CommandMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, VehiclePositionMsg& msg) noexcept;
@@ -226,6 +261,8 @@ struct DiagnosticsTxMsg {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsDropsMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsPlannerMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsTxMsg& msg) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, VehiclePositionLocalMsg& msg) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, GoalLocalMsg& msg) noexcept;
 
 /// One decoded inbound frame. `kind` says which member of `msg` is valid.
 /// Trivially copyable, so it can sit in a fixed-capacity event queue.
@@ -237,6 +274,8 @@ struct InboundMessage {
     ObstacleReportMsg obstacle;
     GoalMsg goal;
     CurrentMeasurementMsg current;
+    VehiclePositionLocalMsg position_local;
+    GoalLocalMsg goal_local;
   };
   MessageKind kind = MessageKind::kCommand;
   std::uint8_t counter = 0;  ///< the frame's rolling counter, for CounterTracker

@@ -10,7 +10,7 @@
 
 namespace auvplan::node::dbc {
 
-inline constexpr std::size_t kMessageCount = 12U;
+inline constexpr std::size_t kMessageCount = 14U;
 
 // Command (sent by MISSION): Planner command (event-driven).
 inline constexpr std::uint32_t kCommandId = 0x18A00010U;
@@ -112,6 +112,46 @@ inline constexpr std::int64_t kCurrentMeasurementScopeCell = 0;
 inline constexpr std::int64_t kCurrentMeasurementScopeUniform = 1;
 /// Rolling counter, +1 mod 16 per CurrentMeasurement frame.
 inline constexpr SignalSpec kCurrentMeasurementCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
+
+// VehiclePositionLocal (sent by NAV): Vehicle position in local metres of the scenario's
+// georeference (event-driven, typically 10 Hz); the node rounds it to the nearest cell centre and
+// then treats it as a VehiclePosition. Rejected (FramesMalformed) by a node without a georeference
+// or when the cell is outside the grid.
+inline constexpr std::uint32_t kVehiclePositionLocalId = 0x18A00015U;
+inline constexpr std::uint8_t kVehiclePositionLocalDlc = 8U;
+/// Bits covered by a signal; every other bit is reserved and must be 0.
+inline constexpr std::uint64_t kVehiclePositionLocalUsedBits = 0xFFFFFFFFFFFFFFFFULL;
+/// Metres east of the georeference origin (the centre of cell 0,0,0), 0.25 m per bit. [m]
+inline constexpr SignalSpec kVehiclePositionLocalEast{0U, 20U, true, 0.25, 0.0, -524288LL, 524287LL};
+/// Metres north of the georeference origin, 0.25 m per bit. [m]
+inline constexpr SignalSpec kVehiclePositionLocalNorth{20U, 20U, true, 0.25, 0.0, -524288LL, 524287LL};
+/// Depth below the surface, 0.5 m per bit; ignored on 2D grids. [m]
+inline constexpr SignalSpec kVehiclePositionLocalDepth{40U, 13U, false, 0.5, 0.0, 0LL, 8191LL};
+/// Course over ground, clockwise from north, 6 degrees per bit; the node uses the nearest of its 8
+/// horizontal move directions. Raw 60..63 are invalid. [deg]
+inline constexpr SignalSpec kVehiclePositionLocalCourse{53U, 6U, false, 6.0, 0.0, 0LL, 59LL};
+/// Whether Course is known (invalid: no heading, like Dx=Dy=Dz=0 in VehiclePosition).
+inline constexpr SignalSpec kVehiclePositionLocalCourseValid{59U, 1U, false, 1.0, 0.0, 0LL, 1LL};
+inline constexpr std::int64_t kVehiclePositionLocalCourseValidInvalid = 0;
+inline constexpr std::int64_t kVehiclePositionLocalCourseValidValid = 1;
+/// Rolling counter, +1 mod 16 per VehiclePositionLocal frame.
+inline constexpr SignalSpec kVehiclePositionLocalCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
+
+// GoalLocal (sent by MISSION): Goal in local metres of the scenario's georeference (event-driven);
+// rounded to the nearest cell centre, then treated as a Goal. Same rejections as
+// VehiclePositionLocal.
+inline constexpr std::uint32_t kGoalLocalId = 0x18A00016U;
+inline constexpr std::uint8_t kGoalLocalDlc = 8U;
+/// Bits covered by a signal; every other bit is reserved and must be 0.
+inline constexpr std::uint64_t kGoalLocalUsedBits = 0xF01FFFFFFFFFFFFFULL;
+/// Metres east of the georeference origin, 0.25 m per bit. [m]
+inline constexpr SignalSpec kGoalLocalEast{0U, 20U, true, 0.25, 0.0, -524288LL, 524287LL};
+/// Metres north of the georeference origin, 0.25 m per bit. [m]
+inline constexpr SignalSpec kGoalLocalNorth{20U, 20U, true, 0.25, 0.0, -524288LL, 524287LL};
+/// Depth below the surface, 0.5 m per bit; ignored on 2D grids. [m]
+inline constexpr SignalSpec kGoalLocalDepth{40U, 13U, false, 0.5, 0.0, 0LL, 8191LL};
+/// Rolling counter, +1 mod 16 per GoalLocal frame.
+inline constexpr SignalSpec kGoalLocalCounter{60U, 4U, false, 1.0, 0.0, 0LL, 15LL};
 
 // Heartbeat (sent by PLANNER): Planner status, 1 Hz.
 inline constexpr std::uint32_t kHeartbeatId = 0x18A00020U;

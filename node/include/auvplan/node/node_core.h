@@ -34,6 +34,26 @@ class Arena;
 
 namespace auvplan::node {
 
+/// The scenario's georeference as the node uses it for VehiclePositionLocal
+/// and GoalLocal (docs/can_protocol.md "Local metres"): the centre of cell
+/// (0, 0, 0) is at east = north = 0 and depth z0_depth; x east, y north,
+/// z down (depth = z0_depth + z * depth_step). Plain metres: no geodesy.
+struct NodeGeo {
+  bool valid = false;       ///< false: local-metres frames are rejected
+  double cell_size = 1.0;   ///< metres per cell horizontally, > 0
+  double depth_step = 1.0;  ///< metres per z layer, > 0 (3D only)
+  double z0_depth = 0.0;    ///< depth of layer z = 0, metres
+};
+
+/// The cell whose centre is nearest to (east, north, depth): per axis
+/// q = east / cell_size (north, (depth - z0_depth) / depth_step) rounded to
+/// the nearest integer, a half (a point on a cell boundary) going to the
+/// larger index; z = 0 on a 2D grid (dim 2: depth ignored). False, with
+/// `out` untouched, when geo is not valid or usable (sizes not > 0, not
+/// finite), a value is NaN or the cell is outside `dims`. O(1).
+[[nodiscard]] bool local_to_cell(const NodeGeo& geo, const Dims& dims, int dim, double east_m,
+                                 double north_m, double depth_m, Cell& out) noexcept;
+
 /// Per-tick budgets and timing. Defaults: docs/node.md and docs/realtime.md.
 struct NodeConfig {
   std::uint32_t max_rx_frames_per_tick = 32;  ///< frames read per tick
@@ -66,6 +86,7 @@ struct NodeConfig {
   /// but done in the one tick that publishes (not sliced across ticks).
   bool publish_waypoints = false;
   std::uint32_t waypoint_span = 16;  ///< path cells scanned per waypoint, >= 2
+  NodeGeo geo;  ///< for the local-metres messages (invalid: they are rejected)
 };
 
 /// Node counters. They only go up (wrap at 2^32).
@@ -73,6 +94,7 @@ struct NodeStats {
   std::uint32_t ticks = 0;
   std::uint32_t frames_received = 0;      ///< every frame read from the bus
   std::uint32_t frames_malformed = 0;     ///< inbound ID, failed to decode or out of the grid
+                                          ///< (also a local-metres frame without a georeference)
   std::uint32_t frames_dropped = 0;       ///< unknown_ids + queue_overruns + current_overruns
   std::uint32_t unknown_ids = 0;          ///< foreign IDs
   std::uint32_t queue_overruns = 0;       ///< obstacle reports that found the FIFO full
@@ -88,6 +110,7 @@ struct NodeStats {
   std::uint32_t bus_off_events = 0;       ///< transitions into bus-off
   std::uint32_t error_passive_events = 0;
   std::uint32_t unsupported = 0;         ///< valid messages the planner cannot apply
+                                         ///< (also local-metres frames without a georeference)
   std::uint32_t events_applied = 0;      ///< slot values and obstacle boxes applied
   std::uint32_t currents_ignored = 0;    ///< within the dead-band of the value in force
   std::uint32_t tx_frames = 0;           ///< frames the bus accepted
@@ -192,7 +215,9 @@ class NodeCore {
   [[nodiscard]] static std::size_t bytes_required(const Dims& dims) noexcept;
 
   /// Takes the static-map mask from `arena` (all clear); then mark_static()
-  /// each blocked cell and start(). kCapacityExceeded for a short arena. O(cells).
+  /// each blocked cell and start(). kCapacityExceeded for a short arena;
+  /// kInvalidArgument for a valid config.geo whose sizes are not > 0 and
+  /// finite. O(cells).
   [[nodiscard]] Status init(Arena& arena, const Dims& dims, int dim, const PlannerOps& ops,
                             const WorkCosts& costs) noexcept;
   /// Remembers `c` as a static (scenario) obstacle: CAN never frees it. O(1).
@@ -252,6 +277,7 @@ class NodeCore {
   void poll_bus_state() noexcept;
   void receive_frames(std::uint64_t now) noexcept;
   void ingest(const hal::RxFrame& rx, std::uint64_t now) noexcept;
+  bool localise(InboundMessage& m) noexcept;
   bool in_range(const InboundMessage& m) const noexcept;
   bool in_grid(const CanCell& c) const noexcept;
   void slot(const InboundMessage& m, std::uint64_t rx_ns) noexcept;
@@ -311,6 +337,7 @@ class NodeCore {
   double uniform_slot_[3] = {};
   CellCurrent cell_currents_[kCurrentCells] = {};
   std::uint32_t cell_current_count_ = 0;
+  std::uint32_t local_rejects_ = 0;  ///< local-metres frames rejected (log rate limit)
   std::uint32_t fifo_head_ = 0;
   std::uint32_t fifo_size_ = 0;
   bool overflow_[2] = {};        ///< [0] clear, [1] appear: a pending overflow box

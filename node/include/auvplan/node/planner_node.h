@@ -123,7 +123,8 @@ class PlannerNode {
 
   /// Call once the planner is init()ed and the static (scenario) map is in:
   /// remembers which cells are blocked now, so that CAN "clear" never frees
-  /// them. Starts the clocks. kCapacityExceeded for a short arena. O(cells).
+  /// them. Starts the clocks. kCapacityExceeded for a short arena;
+  /// kInvalidArgument for an unusable NodeConfig::geo. O(cells).
   [[nodiscard]] Status init(Arena& arena) noexcept {
     const Dims& d = planner_.grid().dims();
     const Status st = core_.init(arena, d, kDim, ops(), work_costs(planner_));
