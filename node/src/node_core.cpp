@@ -401,8 +401,8 @@ bool NodeCore::localise(InboundMessage& m) noexcept {
     d = m.msg.goal_local.depth_m;
   }
   Cell c;
-  if (!config_.geo.valid || !local_to_cell(config_.geo, dims_, dim_, e, n, d, c) ||
-      c.x > 0xFFFF || c.y > 0xFFFF || c.z > 0xFFFF) {
+  if (!config_.geo.valid || !local_to_cell(config_.geo, dims_, dim_, e, n, d, c) || c.x > 0xFFFF ||
+      c.y > 0xFFFF || c.z > 0xFFFF) {
     ++stats_.frames_malformed;
     if (config_.geo.valid) {
       ++stats_.out_of_range;
@@ -420,7 +420,8 @@ bool NodeCore::localise(InboundMessage& m) noexcept {
           if (v > 2.0e9) return std::int32_t{2000000000};
           return static_cast<std::int32_t>(v);
         };
-        line.str("outside the grid: east,north,depth m ").cell(Cell{metres(e), metres(n), metres(d)});
+        line.str("outside the grid: east,north,depth m ")
+            .cell(Cell{metres(e), metres(n), metres(d)});
       } else {
         line.str("the node has no georeference");
       }

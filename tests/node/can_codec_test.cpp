@@ -1,7 +1,7 @@
 // Codec behaviour: round trips, golden bytes, malformed frames, counters.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <limits>
 #include <random>
 

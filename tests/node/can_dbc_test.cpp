@@ -380,10 +380,8 @@ std::vector<Adapter> adapters() {
         return m;
       },
       [](const GoalLocalMsg& m) {
-        return Signals{{"East", m.east_m},
-                       {"North", m.north_m},
-                       {"Depth", m.depth_m},
-                       {"Counter", m.counter}};
+        return Signals{
+            {"East", m.east_m}, {"North", m.north_m}, {"Depth", m.depth_m}, {"Counter", m.counter}};
       }));
   return v;
 }

@@ -281,8 +281,8 @@ TEST(NodeLocal, LocalFramesPlanExactlyLikeTheEquivalentCellFrames) {
   }
   for (const GeoCase& g : deep) {
     for (int t = 0; t < 2; ++t) {
-      SCOPED_TRACE(::testing::Message() << "3D cell " << g.cell_size << " step " << g.depth_step
-                                        << " seed " << seed);
+      SCOPED_TRACE(::testing::Message()
+                   << "3D cell " << g.cell_size << " step " << g.depth_step << " seed " << seed);
       same_as_cell_frames<Lattice3>(g, seed++);
     }
   }
@@ -307,8 +307,8 @@ TEST(NodeLocal, OutsideTheGridIsMalformedAndOutOfRangeAndLogged) {
   // Each of these lies outside the 10 x 8 x 4 grid on one axis.
   const double bad[][3] = {
       {-2.5, 3.0, 10.0},  // x = -0.5 rounds (up) to 0: inside; so use the next one
-      {-2.75, 3.0, 10.0}, {47.5, 3.0, 10.0},  {3.0, 37.5, 10.0}, {3.0, -3.0, 10.0},
-      {3.0, 3.0, 8.5},   {3.0, 3.0, 17.0},   {3.0, 3.0, 4000.0},
+      {-2.75, 3.0, 10.0}, {47.5, 3.0, 10.0}, {3.0, 37.5, 10.0},  {3.0, -3.0, 10.0},
+      {3.0, 3.0, 8.5},    {3.0, 3.0, 17.0},  {3.0, 3.0, 4000.0},
   };
   const std::uint32_t warn0 = r.log.lines[static_cast<int>(hal::LogLevel::kWarn)];
   int rejected = 0;
@@ -398,9 +398,9 @@ TEST(NodeLocal, LocalPositionsKeepTheInputFreshLikeCellPositions) {
 }
 
 TEST(NodeLocal, InitRejectsAnUnusableGeoreference) {
-  for (const NodeGeo& g : {NodeGeo{true, 0.0, 1.0, 0.0}, NodeGeo{true, 1.0, 0.0, 0.0},
-                           NodeGeo{true, -2.0, 1.0, 0.0}, NodeGeo{true, 1.0, 1.0, std::nan("")},
-                           NodeGeo{true, HUGE_VAL, 1.0, 0.0}}) {
+  for (const NodeGeo& g :
+       {NodeGeo{true, 0.0, 1.0, 0.0}, NodeGeo{true, 1.0, 0.0, 0.0}, NodeGeo{true, -2.0, 1.0, 0.0},
+        NodeGeo{true, 1.0, 1.0, std::nan("")}, NodeGeo{true, HUGE_VAL, 1.0, 0.0}}) {
     NodeConfig cfg;
     cfg.geo = g;
     LocalRig<Plain2> r(Dims{4, 4, 1}, cfg, CostParams{}, {});

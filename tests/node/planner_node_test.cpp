@@ -354,7 +354,7 @@ TEST(PlannerNode, MalformedFramesAndUnknownIdsAreCountedApart) {
   r.raw(message_id(MessageKind::kCommand), 8, 0x09);                          // bad enum
   r.raw(message_id(MessageKind::kObstacleReport), 8, 0x0C00000000000000ULL);  // action 3
   r.raw(goal_id, 8, 0x0000000020201805ULL);                                   // reserved bit 29
-  r.raw(0x18A00015U, 8, 0);                                                   // unused inbound slot
+  r.raw(0x18A0001FU, 8, 0);                                                   // unused inbound slot
   r.raw(message_id(MessageKind::kHeartbeat), 8, 0);                           // outbound ID
   r.raw(0x123U, 8, 0, 0);                                                     // standard ID
   hal::CanFrame err;

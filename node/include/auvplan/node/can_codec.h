@@ -246,7 +246,8 @@ struct DiagnosticsTxMsg {
 [[nodiscard]] EncodeStatus encode(const DiagnosticsDropsMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsPlannerMsg& msg, hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const DiagnosticsTxMsg& msg, hal::CanFrame& frame) noexcept;
-[[nodiscard]] EncodeStatus encode(const VehiclePositionLocalMsg& msg, hal::CanFrame& frame) noexcept;
+[[nodiscard]] EncodeStatus encode(const VehiclePositionLocalMsg& msg,
+                                  hal::CanFrame& frame) noexcept;
 [[nodiscard]] EncodeStatus encode(const GoalLocalMsg& msg, hal::CanFrame& frame) noexcept;
 
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, CommandMsg& msg) noexcept;
@@ -261,7 +262,8 @@ struct DiagnosticsTxMsg {
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsDropsMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsPlannerMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, DiagnosticsTxMsg& msg) noexcept;
-[[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, VehiclePositionLocalMsg& msg) noexcept;
+[[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame,
+                                  VehiclePositionLocalMsg& msg) noexcept;
 [[nodiscard]] DecodeStatus decode(const hal::CanFrame& frame, GoalLocalMsg& msg) noexcept;
 
 /// One decoded inbound frame. `kind` says which member of `msg` is valid.

@@ -86,7 +86,7 @@ struct NodeConfig {
   /// but done in the one tick that publishes (not sliced across ticks).
   bool publish_waypoints = false;
   std::uint32_t waypoint_span = 16;  ///< path cells scanned per waypoint, >= 2
-  NodeGeo geo;  ///< for the local-metres messages (invalid: they are rejected)
+  NodeGeo geo;                       ///< for the local-metres messages (invalid: they are rejected)
 };
 
 /// Node counters. They only go up (wrap at 2^32).
