@@ -436,11 +436,11 @@ bool NodeCore::localise(InboundMessage& m) noexcept {
     const VehiclePositionLocalMsg& p = m.msg.position_local;
     VehiclePositionMsg out;
     out.cell = cell;
-    if (p.course_valid && p.course_deg >= 0.0 && p.course_deg < 360.0) {
-      // course = 6 * raw is never on a sector boundary (22.5 + 45 k)
-      const auto k = static_cast<unsigned>(p.course_deg / 45.0 + 0.5) % 8U;
-      out.heading_dx = kLocalCourseMoves[k][0];
-      out.heading_dy = kLocalCourseMoves[k][1];
+    std::int32_t k = 0;  // nearest sector, 0..8 (8 is north again)
+    // course = 6 * raw is never on a sector boundary (22.5 + 45 k)
+    if (p.course_valid && local_round_axis(p.course_deg / 45.0, 9, k)) {
+      out.heading_dx = kLocalCourseMoves[k % 8][0];
+      out.heading_dy = kLocalCourseMoves[k % 8][1];
     }
     out.counter = p.counter;
     m.kind = MessageKind::kVehiclePosition;

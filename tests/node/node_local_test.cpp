@@ -185,9 +185,9 @@ TEST(NodeLocal, LocalToCellMatchesBruteForceNearestCentre) {
 
 struct GeoCase {
   Dims dims;
-  double cell_size;
-  double depth_step;
-  double z0_depth;
+  double cell_size = 1.0;
+  double depth_step = 1.0;
+  double z0_depth = 0.0;
 };
 
 // The same mission sent as local metres to one node and as cells to another
