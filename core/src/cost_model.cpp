@@ -13,6 +13,9 @@ const char* invalid_cost_field(const CostParams& p) noexcept {
   if (!finite_non_negative(p.r_min)) return "r_min";
   if (!finite_non_negative(p.r_max) || p.r_max > DistanceField<2>::kMaxRadius) return "r_max";
   if (p.r_min > p.r_max) return "r_min";
+  if (p.distance != DistanceMetric::kCentre && p.distance != DistanceMetric::kBoundary) {
+    return "distance";
+  }
   if (!finite_non_negative(p.k)) return "k";
   if (!finite_non_negative(p.a)) return "a";
   for (const double w : p.weights) {

@@ -66,6 +66,7 @@ struct Spec {
            " model=" + std::to_string(static_cast<int>(p.model)) +
            " field=" + std::to_string(static_cast<int>(field)) + " c=" + std::to_string(p.c) +
            " r_min=" + std::to_string(p.r_min) + " r_max=" + std::to_string(p.r_max) +
+           (p.distance == auvplan::DistanceMetric::kBoundary ? " distance=boundary" : "") +
            " k=" + std::to_string(p.k) + " a=" + std::to_string(p.a) +
            " V=" + std::to_string(p.speed) + " w=(" + std::to_string(p.uniform_current.x()) + "," +
            std::to_string(p.uniform_current.y()) + "," + std::to_string(p.uniform_current.z()) +
@@ -216,6 +217,7 @@ class World {
     r.c = p.c;
     r.r_min = p.r_min;
     r.r_max = p.r_max;
+    r.boundary = p.distance == auvplan::DistanceMetric::kBoundary;
     r.k = k;
     r.a = p.a;
     r.model =

@@ -1,7 +1,8 @@
 // The lattice planner against the independent reference (reference_lattice.h)
 // on random seeded scenarios: every current model, uniform and per-cell
 // fields, corner cutting on and off, random c, r_min, r_max, k, a, with map,
-// current and vehicle events. After every event the planner's start_cost()
+// current and vehicle events; a smoke-sized family with d measured to the
+// obstacle cells' boundary. After every event the planner's start_cost()
 // and the reference's cost of the extracted path equal the reference
 // optimum from the vehicle's cell and heading; no_path iff the reference
 // finds none. The plain planner with k = 0 is checked the same way.
@@ -63,10 +64,12 @@ bool check_planner(CorePlanner<kDim, kLattice>& planner, const ref::LatticeRefer
 }
 
 template <int kDim>
-void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events, Tally& tally) {
+void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events, Tally& tally,
+                auvplan::DistanceMetric metric = auvplan::DistanceMetric::kCentre) {
   for (int i = 0; i < scenarios; ++i) {
     const std::uint64_t seed = base_seed + static_cast<std::uint64_t>(i);
-    const Spec spec = random_spec(seed, kDim, i, max_side);
+    Spec spec = random_spec(seed, kDim, i, max_side);
+    spec.params.distance = metric;
     CostRng rng(seed * 7919U + 17U);
     World<kDim> world(spec);
     ASSERT_TRUE(world.setup(rng, true, true, false)) << spec.describe();
@@ -111,6 +114,15 @@ TEST(CostLatticeRandomSmoke, TwoAndThreeD) {
   Tally t;
   run_family<2>(0x5A0E0002ULL, 24, 12, 8, t);
   run_family<3>(0x5A0E0003ULL, 9, 5, 6, t);
+  EXPECT_GT(t.checks, 100);
+}
+
+// The same with d measured to the obstacle cells' boundary (the reference
+// computes it by brute force, per axis max(|delta| - 1/2, 0)).
+TEST(CostLatticeRandomBoundary, TwoAndThreeD) {
+  Tally t;
+  run_family<2>(0xB0DA5002ULL, 24, 12, 8, t, auvplan::DistanceMetric::kBoundary);
+  run_family<3>(0xB0DA5003ULL, 9, 5, 6, t, auvplan::DistanceMetric::kBoundary);
   EXPECT_GT(t.checks, 100);
 }
 

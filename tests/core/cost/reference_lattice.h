@@ -7,7 +7,9 @@
 //     the destination is inside the grid and free; without corner cutting
 //     every cell of the move's unit box is free as well;
 //   - d: Euclidean distance from the cell centre to the nearest blocked cell
-//     centre inside the grid, by brute force over all blocked cells;
+//     centre inside the grid, by brute force over all blocked cells; with
+//     `boundary`, to the nearest point of a blocked cell's unit square/cube
+//     (per axis max(|delta| - 1/2, 0));
 //   - J(d) = c / d for r_min < d <= r_max, impassable for d <= r_min, 0
 //     beyond r_max (and with no obstacle at all);
 //   - T = (4 k / pi) * angle(incoming, outgoing), 0 from "none";
@@ -58,6 +60,7 @@ struct Params {
   double c = 0.0;
   double r_min = 0.0;
   double r_max = 0.0;
+  bool boundary = false;  ///< d to the blocked cell's square/cube, not its centre
   double k = 0.0;
   double a = 0.0;
   Model model = Model::kNone;
@@ -155,7 +158,8 @@ class LatticeReference {
   }
   V3 current(const P3& c) const { return current_[index(c)]; }
 
-  /// Brute-force distance to the nearest blocked cell centre (kInf: none).
+  /// Brute-force distance to the nearest blocked cell centre, or its
+  /// square/cube with Params::boundary (kInf: none).
   double distance(const P3& c) const {
     refresh();
     return dist_[index(c)];
@@ -323,9 +327,14 @@ class LatticeReference {
       const P3 c = cell(i);
       double best = kInf;
       for (const P3& o : obstacles) {
-        const double dx = c.x - o.x;
-        const double dy = c.y - o.y;
-        const double dz = c.z - o.z;
+        double dx = std::fabs(static_cast<double>(c.x - o.x));
+        double dy = std::fabs(static_cast<double>(c.y - o.y));
+        double dz = std::fabs(static_cast<double>(c.z - o.z));
+        if (p_.boundary) {
+          dx = dx > 0.5 ? dx - 0.5 : 0.0;
+          dy = dy > 0.5 ? dy - 0.5 : 0.0;
+          dz = dz > 0.5 ? dz - 0.5 : 0.0;
+        }
         const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
         if (d < best) best = d;
       }

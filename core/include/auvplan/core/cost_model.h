@@ -1,6 +1,8 @@
 // The paper's edge cost and beyond, in one place (docs/design.md, "Cost model"):
 //   cost(s, s') = base(s, s') + J(s') + a * delta(s, s')   (+ T along a path)
-//   J      = c / d for r_min < d <= r_max, 0 beyond, impassable for d <= r_min
+//   J      = c / d for r_min < d <= r_max, 0 beyond, impassable for d <= r_min;
+//            d to the nearest obstacle cell's centre, or (distance: boundary)
+//            to the nearest point of its square/cube
 //   delta  = paper model: weight of the angle class between move and current
 //   base   = move length, or for the energy model len * V / v_g with
 //            v_g = e.w + sqrt(V^2 - |w|^2 + (e.w)^2), infeasible if v_g <= 0
@@ -36,6 +38,7 @@ struct CostParams {
   double c = 0.0;
   double r_min = 0.0;
   double r_max = 0.0;
+  DistanceMetric distance = DistanceMetric::kCentre;  ///< what d measures (to centre or boundary)
   // steering
   double k = 0.0;
   TurnMode turn_mode = TurnMode::kLattice;
@@ -50,7 +53,8 @@ struct CostParams {
 };
 
 /// Which field of CostParams is wrong, or nullptr. Checks finiteness and
-/// domains: c, k, a, weights >= 0; 0 <= r_min <= r_max <= 15; V > 0.
+/// domains: c, k, a, weights >= 0; 0 <= r_min <= r_max <= 15; V > 0; a
+/// known distance metric.
 const char* invalid_cost_field(const CostParams& p) noexcept;
 
 /// Index of the paper's angle class nearest to the angle whose cosine is
@@ -75,7 +79,7 @@ class CostModel {
   using Params = CostParams;
 
   static constexpr std::size_t bytes_required(const Dims& dims, const CostParams& p) noexcept {
-    return DistanceField<kDim>::bytes_required(dims, p.r_max) +
+    return DistanceField<kDim>::bytes_required(dims, p.r_max, p.distance) +
            CurrentField<kDim>::bytes_required(dims, p.per_cell_current);
   }
 
@@ -85,7 +89,7 @@ class CostModel {
     if (invalid_cost_field(p) != nullptr) return Status::kInvalidArgument;
     params_ = p;
     grid_ = &grid;
-    Status st = dist_.init(arena, grid, p.r_max);
+    Status st = dist_.init(arena, grid, p.r_max, p.distance);
     if (st != Status::kOk) return st;
     st = p.per_cell_current ? current_.init_per_cell(arena, grid)
                             : current_.init_uniform(grid, p.uniform_current);
@@ -228,7 +232,7 @@ class CostModel {
  private:
   double threat_of(int d2) const noexcept {
     if (d2 == DistanceField<kDim>::kFar) return 0.0;
-    const double d = std::sqrt(static_cast<double>(d2));
+    const double d = dist_.key_distance(static_cast<std::uint32_t>(d2));  // centre: sqrt(d2)
     if (d <= params_.r_min) return kInfinity;
     if (d > params_.r_max) return 0.0;
     return params_.c / d;

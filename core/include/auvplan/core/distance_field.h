@@ -42,8 +42,30 @@
 // 4 KiB of seeds, and 1.5 KiB of stamp cursors in the object; no heap.
 // 3D, r_max 3: 2 B per cell + 13.8 KiB; r_max 15: 2 B per cell + 356.5 KiB
 // (before: + 203 KiB).
+//
+// Boundary mode (init with DistanceMetric::kBoundary): d is measured from
+// the cell centre to the nearest point of an obstacle cell's square/cube,
+// d_b(v) = sqrt(sum_i max(|v_i| - 1/2, 0)^2) for the offset v. Everything
+// above holds with the integer metric 4 d_b^2 = sum_i max(2 |v_i| - 1, 0)^2
+// in place of d2 (it too is non-decreasing in every |v_i|, so the lemma's
+// monotone chains stay inside the ball): the ball is the offsets with 4 d_b^2
+// <= floor(4 r_max^2), reaching floor(r_max + 1/2) cells along an axis; the
+// code's high byte is a key, the index of 4 d_b^2 among the values the ball
+// holds, with one more key per further 256 offsets of a value (split in
+// z, y, x order, the obstacles' storage order, so (key, index) orders as
+// (d_b, index)): 209 keys in 3D, 91 in 2D; key_distance() maps a key to d.
+// An outward offer may keep the key (a component 0 becoming 1) or, across a
+// split, lower it; the bucket queue takes that bucket next, and every queue
+// entry is still a strict improvement of a cell's (key, index). The lemma,
+// recomputed for this metric, leaves 8 offsets in 2D (from d_b 10.5) and
+// 3488 in 3D (from d_b 6.54): kBoundaryCorrections2/3, used as above.
+// Bounds: those of centre mode with the boundary ball and table (16 567
+// offsets in 3D, 777 in 2D at r_max 15; corrections none in 3D for r_max <
+// 6.54, in 2D for r_max < 10.5). Memory: 3D r_max 3, 2 B per cell + 16.3
+// KiB; r_max 15, 2 B per cell + 403.8 KiB (queue at most 34 158 entries).
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -54,6 +76,12 @@
 #include "auvplan/core/status.h"
 
 namespace auvplan {
+
+/// What d measures: from the cell centre to the nearest obstacle cell's
+/// centre, or to the nearest point of an obstacle cell's square/cube (the
+/// paper's "nearest boundary"): for an offset v to the obstacle cell,
+/// d_b(v) = sqrt(sum_i max(|v_i| - 1/2, 0)^2).
+enum class DistanceMetric : std::uint8_t { kCentre, kBoundary };
 
 template <int kDim>
 class DistanceField {
@@ -82,56 +110,85 @@ class DistanceField {
     if (!(r_max >= 0.0)) return 0.0;  // negative or NaN
     return r_max > kMaxRadius ? kMaxRadius : r_max;
   }
-  static constexpr std::int32_t radius_of(double r_max) noexcept {
-    return static_cast<std::int32_t>(valid_r(r_max));
-  }
   static constexpr std::int32_t r2_of(double r_max) noexcept {
     const double r = valid_r(r_max);
     return static_cast<std::int32_t>(r * r + 1e-9);
   }
-  /// Lattice offsets with squared length <= floor(r_max^2): the ball table.
-  static constexpr std::uint32_t ball_count(double r_max) noexcept {
-    const std::int32_t r = radius_of(r_max);
-    const std::int32_t r2 = r2_of(r_max);
+  /// The integer order of a metric for the offset (x, y, z): |v|^2 (centre),
+  /// or 4 d_b^2 = sum_i max(2 |v_i| - 1, 0)^2 (boundary).
+  static constexpr std::int32_t metric_of(DistanceMetric m, std::int32_t x, std::int32_t y,
+                                          std::int32_t z) noexcept {
+    if (m == DistanceMetric::kCentre) return x * x + y * y + z * z;
+    return boundary_term(x) + boundary_term(y) + boundary_term(z);
+  }
+  /// The largest metric_of value within r_max: floor(r_max^2) (centre),
+  /// floor(4 r_max^2) (boundary; at most 900).
+  static constexpr std::int32_t metric_limit(double r_max, DistanceMetric m) noexcept {
+    if (m == DistanceMetric::kCentre) return r2_of(r_max);
+    const double r = valid_r(r_max);
+    return static_cast<std::int32_t>(4.0 * r * r + 1e-9);
+  }
+  /// The ball's reach along an axis: floor(r_max) (centre), floor(r_max +
+  /// 1/2) (boundary; 15 at most either way).
+  static constexpr std::int32_t radius_of(double r_max,
+                                          DistanceMetric m = DistanceMetric::kCentre) noexcept {
+    if (m == DistanceMetric::kCentre) return static_cast<std::int32_t>(valid_r(r_max));
+    const std::int32_t lim = metric_limit(r_max, m);
+    std::int32_t r = 0;
+    while ((2 * r + 1) * (2 * r + 1) <= lim) ++r;
+    return r;
+  }
+  /// Lattice offsets within r_max (metric_of <= metric_limit): the ball
+  /// table. At r_max 15: 14 147 (centre) / 16 567 (boundary) in 3D, 709 / 777
+  /// in 2D.
+  static constexpr std::uint32_t ball_count(double r_max,
+                                            DistanceMetric m = DistanceMetric::kCentre) noexcept {
+    const std::int32_t r = radius_of(r_max, m);
+    const std::int32_t lim = metric_limit(r_max, m);
     const std::int32_t zr = kDim == 2 ? 0 : r;
     std::uint32_t n = 0;
     for (std::int32_t z = -zr; z <= zr; ++z)
       for (std::int32_t y = -r; y <= r; ++y)
-        for (std::int32_t x = -r; x <= r; ++x) n += x * x + y * y + z * z <= r2 ? 1U : 0U;
+        for (std::int32_t x = -r; x <= r; ++x) n += metric_of(m, x, y, z) <= lim ? 1U : 0U;
     return n;
   }
   /// Entries of the work queue: two balls plus 1024. Blocked seeds start at
   /// once only while the queue is less than a quarter full, freed seeds one
   /// at a time, so it holds about the fronts of a few waves; a repair that
   /// needs more falls back to a rebuild (rebuilds() counts them).
-  static constexpr std::uint32_t queue_capacity(double r_max) noexcept {
-    return 2U * ball_count(r_max) + 1024U;
+  static constexpr std::uint32_t queue_capacity(
+      double r_max, DistanceMetric m = DistanceMetric::kCentre) noexcept {
+    return 2U * ball_count(r_max, m) + 1024U;
   }
 
-  static constexpr std::size_t bytes_required(const Dims& dims,
-                                              double r_max = kMaxRadius) noexcept {
-    const std::int32_t side = 2 * radius_of(r_max) + 3;  // the r-cube and a margin
+  static constexpr std::size_t bytes_required(const Dims& dims, double r_max = kMaxRadius,
+                                              DistanceMetric m = DistanceMetric::kCentre) noexcept {
+    const std::int32_t side = 2 * radius_of(r_max, m) + 3;  // the r-cube and a margin
     const auto cube = static_cast<std::size_t>(kDim == 2 ? side * side : side * side * side);
     return arena_bytes_for<std::uint16_t>(
                static_cast<std::size_t>(Grid<kDim>::storage_cells(dims))) +
-           arena_bytes_for<Offset>(ball_count(r_max)) + arena_bytes_for<std::uint16_t>(cube) +
-           arena_bytes_for<std::uint32_t>(queue_capacity(r_max)) +
-           arena_bytes_for<std::uint16_t>(queue_capacity(r_max)) +
+           arena_bytes_for<Offset>(ball_count(r_max, m)) + arena_bytes_for<std::uint16_t>(cube) +
+           arena_bytes_for<std::uint32_t>(queue_capacity(r_max, m)) +
+           arena_bytes_for<std::uint16_t>(queue_capacity(r_max, m)) +
            arena_bytes_for<std::uint32_t>(kSeedCapacity);
   }
 
-  /// Takes bytes_required(dims, r_max) from `arena` and computes the field
-  /// from the grid's current obstacles. kInvalidArgument unless 0 <= r_max
-  /// <= kMaxRadius. O(cells + obstacles * r_max^dim).
-  [[nodiscard]] Status init(Arena& arena, const Grid<kDim>& grid, double r_max) noexcept {
+  /// Takes bytes_required(dims, r_max, metric) from `arena` and computes the
+  /// field from the grid's current obstacles. kInvalidArgument unless 0 <=
+  /// r_max <= kMaxRadius. O(cells + obstacles * ball + side^dim).
+  [[nodiscard]] Status init(Arena& arena, const Grid<kDim>& grid, double r_max,
+                            DistanceMetric metric = DistanceMetric::kCentre) noexcept {
     if (!(r_max >= 0.0 && r_max <= kMaxRadius)) return Status::kInvalidArgument;
+    if (metric != DistanceMetric::kCentre && metric != DistanceMetric::kBoundary) {
+      return Status::kInvalidArgument;
+    }
     grid_ = &grid;
-    radius_ = radius_of(r_max);
-    r2_max_ = r2_of(r_max);
+    metric_ = metric;
+    radius_ = radius_of(r_max, metric);
     side_ = 2 * radius_ + 3;
     pw_ = grid.dims().width + 2;
     plane_ = kDim == 2 ? 0 : pw_ * (grid.dims().height + 2);
-    ball_n_ = ball_count(r_max);
+    ball_n_ = ball_count(r_max, metric);
     const auto cube = static_cast<std::size_t>(kDim == 2 ? side_ * side_ : side_ * side_ * side_);
     code_ = arena.take<std::uint16_t>(grid.storage_cells());
     ball_ = arena.take<Offset>(ball_n_);
@@ -144,17 +201,24 @@ class DistanceField {
         link_ == nullptr || seeds_ == nullptr) {
       return Status::kCapacityExceeded;
     }
-    static_assert(queue_capacity(kMaxRadius) < kNil, "queue nodes are 16-bit indices");
-    build_tables();
+    static_assert(queue_capacity(kMaxRadius, DistanceMetric::kBoundary) < kNil,
+                  "queue nodes are 16-bit indices");
+    build_tables(metric_limit(r_max, metric));
     // a region row spans at most 4 r + 1 cells, in at most two runs
     row_reads_ = 2U * (static_cast<std::uint32_t>(4 * radius_ + 1) / 8U + 4U);
     corrections_n_ = 0;
+    std::uint32_t total = 0;
+    {
+      namespace dd = distance_field_detail;
+      const bool b = metric == DistanceMetric::kBoundary;
+      corrections_ = kDim == 2 ? (b ? dd::kBoundaryCorrections2 : dd::kCorrections2)
+                               : (b ? dd::kBoundaryCorrections3 : dd::kCorrections3);
+      total = kDim == 2 ? (b ? sizeof(dd::kBoundaryCorrections2) : sizeof(dd::kCorrections2))
+                        : (b ? sizeof(dd::kBoundaryCorrections3) : sizeof(dd::kCorrections3));
+      total /= static_cast<std::uint32_t>(sizeof(dd::CorrectionOffset));
+    }
     const auto* const table = corrections();
-    const std::uint32_t total = kDim == 2 ? sizeof(distance_field_detail::kCorrections2) /
-                                                sizeof(distance_field_detail::kCorrections2[0])
-                                          : sizeof(distance_field_detail::kCorrections3) /
-                                                sizeof(distance_field_detail::kCorrections3[0]);
-    while (corrections_n_ < total && table[corrections_n_].d2 <= r2_max_) ++corrections_n_;
+    while (corrections_n_ < total && table[corrections_n_].d2 <= key_max_) ++corrections_n_;
     for (std::uint32_t i = 0; i < grid.storage_cells(); ++i) code_[i] = kFarCode;
     clear_work();
     seed_head_ = 0;
@@ -179,13 +243,14 @@ class DistanceField {
   }
 
   /// At most max_units units of repair (see kReadsPerUnit); changed(q) for
-  /// each cell whose d2 changed (repeats allowed). Returns the units used
+  /// each cell whose key changed (repeats allowed). Returns the units used
   /// (>= 1 while repair_pending(); never more than max_units).
   /// Total work of a repair: a blocked cell costs one unit, plus
   /// ceil(corrections / kReadsPerUnit) (none in 3D for r_max < 7, none in 2D
-  /// for r_max < 13), plus one unit per queue entry, i.e. per time a cell's
-  /// d2 drops (an entry whose cell has improved since is skipped in that
-  /// unit); a freed cell costs one unit, plus (corrections in use) at most
+  /// for r_max < 13; boundary mode: 6.54 and 10.5), plus one unit per queue
+  /// entry, i.e. per time a cell's code improves (key, then obstacle index;
+  /// an entry whose cell has improved since is skipped in that unit); a
+  /// freed cell costs one unit, plus (corrections in use) at most
   /// (4 r + 1)^(dim - 1) rows of region check, plus ceil(ball /
   /// kReadsPerUnit) for the scan, plus, per cleared cell unless the region
   /// held no obstacle, one unit and ceil(corrections checked /
@@ -233,10 +298,25 @@ class DistanceField {
     return used;
   }
 
-  /// Squared distance (cells^2) to the nearest obstacle, or kFar if > r_max.
-  [[nodiscard]] std::uint8_t d2(std::uint32_t i) const noexcept {
+  /// The distance key of cell i, kFar if d > r_max: centre, the squared
+  /// distance (cells^2); boundary, the index of 4 d_b^2 among the values the
+  /// ball holds (key_distance gives d). Keys order distances. O(1): one load
+  /// and a shift.
+  [[nodiscard]] std::uint8_t key(std::uint32_t i) const noexcept {
     return static_cast<std::uint8_t>(code_[i] >> 8U);
   }
+  /// key(i); in centre mode the squared distance to the nearest obstacle.
+  [[nodiscard]] std::uint8_t d2(std::uint32_t i) const noexcept { return key(i); }
+  /// The distance (cells) a key stands for: sqrt(k) (centre), sqrt(4 d_b^2)
+  /// / 2 (boundary); kInfinity for a boundary key the ball does not hold
+  /// (kFar included). O(1).
+  [[nodiscard]] double key_distance(std::uint32_t k) const noexcept {
+    if (metric_ == DistanceMetric::kCentre) return std::sqrt(static_cast<double>(k));
+    if (k > kMaxKey || start_[k] >= start_[k + 1]) return kInfinity;
+    const Offset& o = ball_[start_[k]];
+    return std::sqrt(static_cast<double>(metric_of(metric_, o.dx, o.dy, o.dz))) / 2.0;
+  }
+  [[nodiscard]] DistanceMetric metric() const noexcept { return metric_; }
   [[nodiscard]] std::int32_t radius() const noexcept { return radius_; }
   /// Correction offsets in use for this r_max (see the file comment).
   [[nodiscard]] std::uint32_t correction_count() const noexcept { return corrections_n_; }
@@ -255,18 +335,18 @@ class DistanceField {
     std::int8_t dx;
     std::int8_t dy;
     std::int8_t dz;
-    std::uint8_t d2;
+    std::uint8_t key;  ///< its distance key (centre: d2)
     std::int32_t off;  ///< the same offset in storage indices
   };
   enum class Job : std::uint8_t { kNone, kRegion, kScan };
   /// Blocked seeds whose correction offsets are still to be stamped.
   static constexpr std::uint32_t kStampCapacity = 256;
   static constexpr std::uint32_t kFreedTag = 0x80000000U;
-  /// Work buckets: 0 holds pulls (taken first), 1 + d2 the offers of cells
-  /// whose squared distance is d2 (taken in increasing d2, so that a wave
+  /// Work buckets: 0 holds pulls (taken first), 1 + key the offers of cells
+  /// whose distance key is key (taken in increasing key, so that a wave
   /// settles each cell once, as Dijkstra with integer keys).
   static constexpr std::uint32_t kPullBucket = 0;
-  static constexpr std::uint32_t kBuckets = 227;  // 1 + (kMaxD2 + 1)
+  static constexpr std::uint32_t kBuckets = 227;  // 1 + (kMaxKey + 1)
   static constexpr std::uint16_t kNil = 0xFFFF;
   /// Index of the sign pattern (-, 0, +) of an offset's three components.
   static std::uint32_t sign_class(const Offset& o) noexcept {
@@ -277,12 +357,16 @@ class DistanceField {
   static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
   using MT = MoveTable<kDim>;
 
-  static const distance_field_detail::CorrectionOffset* corrections() noexcept {
-    if (kDim == 2) return distance_field_detail::kCorrections2;
-    return distance_field_detail::kCorrections3;
+  static constexpr std::int32_t boundary_term(std::int32_t a) noexcept {
+    const std::int32_t t = 2 * (a < 0 ? -a : a) - 1;
+    return t > 0 ? t * t : 0;
   }
 
-  void build_tables() noexcept {
+  const distance_field_detail::CorrectionOffset* corrections() const noexcept {
+    return corrections_;
+  }
+
+  void build_tables(std::int32_t lim) noexcept {
     for (int d = 0; d < kMoves; ++d)
       cube_move_[d] = MT::kTable.dx[d] + side_ * (MT::kTable.dy[d] + side_ * MT::kTable.dz[d]);
     // move m leads away from an obstacle at offset w when on every axis it
@@ -299,38 +383,66 @@ class DistanceField {
       }
       outward_[k] = mask;
     }
-    // counting sort of the ball by d2, then z, y, x
-    for (std::int32_t k = 0; k <= kMaxD2 + 1; ++k) start_[k] = 0;
+    // counting sort of the ball by metric, then z, y, x. Keys: centre, the
+    // metric itself (d2 <= 225, at most 240 offsets each); boundary, one per
+    // distinct metric value (4 d_b^2 <= 900) and one more per further 256
+    // offsets of a value (the rank is a byte: 336 offsets share 4 d_b^2 = 899
+    // in 3D), 209 keys at most. The split follows (z, y, x), the storage
+    // order of the obstacles, so (key, obstacle index) is still (d, index).
+    // queue_ and link_ are scratch here: per metric value its count | first
+    // key << 16, and its fill.
+    const bool dense = metric_ == DistanceMetric::kBoundary;
     const std::int32_t r = radius_;
     const std::int32_t zr = kDim == 2 ? 0 : r;
+    for (std::int32_t m = 0; m <= lim; ++m) {
+      queue_[m] = 0;
+      link_[m] = 0;
+    }
     for (std::int32_t z = -zr; z <= zr; ++z)
       for (std::int32_t y = -r; y <= r; ++y)
         for (std::int32_t x = -r; x <= r; ++x) {
-          const std::int32_t d = x * x + y * y + z * z;
-          if (d <= r2_max_) ++start_[d + 1];
+          const std::int32_t m = metric_of(metric_, x, y, z);
+          if (m <= lim) ++queue_[m];
         }
-    for (std::int32_t k = 1; k <= kMaxD2 + 1; ++k) start_[k] += start_[k - 1];
-    std::uint16_t fill[kMaxD2 + 1];
-    for (std::int32_t k = 0; k <= kMaxD2; ++k) fill[k] = 0;
+    for (std::int32_t k = 0; k <= kMaxKey + 1; ++k) start_[k] = 0;
+    std::uint32_t keys = 0;  // dense: keys assigned so far
+    std::uint32_t pos = 0;   // offsets of smaller metric
+    key_max_ = 0;
+    for (std::int32_t m = 0; m <= lim; ++m) {
+      const std::uint32_t n = queue_[m];
+      if (n == 0U) continue;
+      const std::uint32_t first = dense ? keys : static_cast<std::uint32_t>(m);
+      const std::uint32_t parts = (n + 255U) / 256U;
+      for (std::uint32_t j = 0; j < parts; ++j) start_[first + j] = pos + 256U * j;
+      keys = first + parts;
+      key_max_ = static_cast<std::int32_t>(keys) - 1;
+      pos += n;
+      queue_[m] = n | first << 16U;
+    }
+    // empty keys start where the next key does (key_distance, the scan)
+    start_[kMaxKey + 1] = pos;
+    for (std::int32_t k = kMaxKey; k >= 0; --k) {
+      if (k > key_max_ || (start_[k] == 0 && k != 0)) start_[k] = start_[k + 1];
+    }
     // the cube reaches one cell beyond r (kFarCode there), so that an
     // offset of the ball plus or minus a move stays inside it
-    const std::int32_t m = r + 1;
-    const std::int32_t mz = kDim == 2 ? 0 : m;
+    const std::int32_t mr = r + 1;
+    const std::int32_t mz = kDim == 2 ? 0 : mr;
     for (std::int32_t z = -mz; z <= mz; ++z)
-      for (std::int32_t y = -m; y <= m; ++y)
-        for (std::int32_t x = -m; x <= m; ++x) cube_code_[cube_index(x, y, z)] = kFarCode;
+      for (std::int32_t y = -mr; y <= mr; ++y)
+        for (std::int32_t x = -mr; x <= mr; ++x) cube_code_[cube_index(x, y, z)] = kFarCode;
     for (std::int32_t z = -zr; z <= zr; ++z)
       for (std::int32_t y = -r; y <= r; ++y)
         for (std::int32_t x = -r; x <= r; ++x) {
-          const std::int32_t d = x * x + y * y + z * z;
-          if (d > r2_max_) continue;
-          const std::uint32_t at = start_[d] + fill[d];
+          const std::int32_t m = metric_of(metric_, x, y, z);
+          if (m > lim) continue;
+          const std::uint32_t fill = link_[m]++;
+          const std::uint32_t k = (queue_[m] >> 16U) + fill / 256U;
+          const std::uint32_t at = start_[k] + fill % 256U;
           ball_[at] = Offset{static_cast<std::int8_t>(x), static_cast<std::int8_t>(y),
-                             static_cast<std::int8_t>(z), static_cast<std::uint8_t>(d),
+                             static_cast<std::int8_t>(z), static_cast<std::uint8_t>(k),
                              storage_offset(x, y, z)};
-          cube_code_[cube_index(x, y, z)] =
-              static_cast<std::uint16_t>(static_cast<std::uint32_t>(d) << 8U | fill[d]);
-          ++fill[d];
+          cube_code_[cube_index(x, y, z)] = static_cast<std::uint16_t>(k << 8U | fill % 256U);
         }
   }
 
@@ -671,8 +783,8 @@ class DistanceField {
           if (!inside(t)) continue;
         }
         const std::uint32_t q = add(job_o_, -w.off);
-        const auto want = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.d2) << 8U |
-                                                     (job_k_ - start_[w.d2]));
+        const auto want = static_cast<std::uint16_t>(static_cast<std::uint32_t>(w.key) << 8U |
+                                                     (job_k_ - start_[w.key]));
         if (code_[q] != want) continue;
         set_code(q, kFarCode, changed);
         if (job_clean_) continue;  // no obstacle within r_max of q
@@ -702,7 +814,7 @@ class DistanceField {
     bool done = !grid_->blocked(o);  // freed since: its own seed follows
     bool rotate = false;
     if (!done) {
-      const std::int32_t limit = work_count_ == 0 ? kMaxD2 : lowest_d2();
+      const std::int32_t limit = work_count_ == 0 ? kMaxKey : lowest_d2();
       const Cell c = grid_->cell(o);
       const auto* const table = corrections();
       for (std::uint32_t n = 0; n < kReadsPerUnit && k < corrections_n_; ++n, ++k) {
@@ -800,18 +912,20 @@ class DistanceField {
     return 1;
   }
 
-  static constexpr std::int32_t kMaxD2 = 225;
+  static constexpr std::int32_t kMaxKey = 225;
 
   const Grid<kDim>* grid_ = nullptr;
   std::uint16_t* code_ = nullptr;
   Offset* ball_ = nullptr;
-  std::uint16_t* cube_code_ = nullptr;  ///< code of each offset of the r-cube
-  std::uint32_t start_[kMaxD2 + 2] = {};
-  std::int32_t cube_move_[kMoves] = {};  ///< rank-cube stride of each move
+  std::uint16_t* cube_code_ = nullptr;     ///< code of each offset of the r-cube
+  std::uint32_t start_[kMaxKey + 2] = {};  ///< first ball offset of each key
+  std::int32_t cube_move_[kMoves] = {};    ///< rank-cube stride of each move
   std::uint32_t ball_n_ = 0;
   std::uint32_t corrections_n_ = 0;
   std::int32_t radius_ = 0;
-  std::int32_t r2_max_ = 0;
+  std::int32_t key_max_ = 0;  ///< the largest key of the ball
+  DistanceMetric metric_ = DistanceMetric::kCentre;
+  const distance_field_detail::CorrectionOffset* corrections_ = nullptr;
   std::int32_t side_ = 1;
   std::int32_t pw_ = 0;
   std::int32_t plane_ = 0;
