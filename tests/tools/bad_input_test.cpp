@@ -171,6 +171,15 @@ std::vector<BadCase> bad_cases() {
       {"unknown_model", k2d + "cost: {current: {model: papr}}\n", "cost.current.model",
        "unknown model"},
       {"unknown_mode", k2d + "cost: {turn: {mode: exact}}\n", "cost.turn.mode", "unknown mode"},
+      {"unknown_distance", k2d + "cost: {obstacle: {distance: center}}\n", "cost.obstacle.distance",
+       "unknown distance \"center\" (expected centre or boundary)"},
+      {"distance_is_list", k2d + "cost: {obstacle: {distance: [boundary]}}\n",
+       "cost.obstacle.distance", "expected a string"},
+      // d_b = 0.5 to the face neighbour's square: inside r_min 0.5 (centre d = 1 is not)
+      {"start_within_r_min_boundary",
+       k2d + "obstacles: [{cell: [2, 1]}]\n" +
+           "cost: {obstacle: {r_min: 0.5, r_max: 2, distance: boundary}}\n",
+       "start", "within cost.obstacle.r_min 0.5 of obstacles[0] (d = 0.5)"},
       {"speed_zero", k2d + "vehicle: {speed: 0}\n", "vehicle.speed", "not positive"},
       {"speed_negative", k2d + "vehicle: {speed: -1}\n", "vehicle.speed", "not positive"},
       // non-finite numbers

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 #include "output.h"
@@ -49,11 +50,19 @@ MapData map_data(const Scenario& s) {
     for (const Box& b : e.clear) paint(m, b, m.event, 2);
   }
 
-  // Exact Euclidean distance within the cap: stamp a ball around each
-  // occupied cell (squared distances, then one sqrt per cell).
+  // Exact Euclidean distance within the cap, as cost.obstacle.distance
+  // measures it: stamp a ball around each occupied cell (squared distances,
+  // or 4 d_b^2 = sum max(2 |v_i| - 1, 0)^2 for boundary, then one sqrt per
+  // cell).
+  const bool boundary = s.params.distance == DistanceMetric::kBoundary;
   const auto r = static_cast<std::int32_t>(kDistanceCap);
   const std::int32_t rz = s.dim == 2 ? 0 : r;
-  const std::int32_t cap2 = r * r;
+  const std::int32_t cap2 = boundary ? 4 * r * r : r * r;
+  auto term = [boundary](std::int32_t v) {
+    if (!boundary) return v * v;
+    const std::int32_t t = 2 * std::abs(v) - 1;
+    return t > 0 ? t * t : 0;
+  };
   std::vector<std::int32_t> d2(n, cap2);
   for (std::int32_t z = 0; z < s.dims.depth; ++z) {
     for (std::int32_t y = 0; y < s.dims.height; ++y) {
@@ -68,7 +77,7 @@ MapData map_data(const Scenario& s) {
             for (std::int32_t dx = -r; dx <= r; ++dx) {
               const std::int32_t qx = x + dx;
               if (qx < 0 || qx >= s.dims.width) continue;
-              const std::int32_t q2 = dx * dx + dy * dy + dz * dz;
+              const std::int32_t q2 = term(dx) + term(dy) + term(dz);
               std::int32_t& slot = d2[m.index(qx, qy, qz)];
               if (q2 < slot) slot = q2;
             }
@@ -78,7 +87,9 @@ MapData map_data(const Scenario& s) {
     }
   }
   m.distance.resize(n);
-  for (std::size_t i = 0; i < n; ++i) m.distance[i] = std::sqrt(static_cast<float>(d2[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    m.distance[i] = std::sqrt(static_cast<float>(d2[i])) / (boundary ? 2.0F : 1.0F);
+  }
 
   m.u.resize(n);
   m.v.resize(n);
@@ -198,6 +209,7 @@ json plot_json(const Scenario& s, const MapData& m, const RunResult& r) {
   o["params"] = json{{"c", p.c},
                      {"r_min", p.r_min},
                      {"r_max", p.r_max},
+                     {"distance", p.distance == DistanceMetric::kBoundary ? "boundary" : "centre"},
                      {"k", p.k},
                      {"mode", p.turn_mode == TurnMode::kLattice ? "lattice" : "greedy"},
                      {"a", p.a},

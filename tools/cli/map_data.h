@@ -25,7 +25,7 @@ struct MapData {
   /// Per cell, x fastest, then y, then z (cell index x + W (y + H z)).
   std::vector<std::uint8_t> occupied;  ///< initial map: static + after_moves 0 events
   std::vector<std::uint8_t> event;     ///< 0, 1 blocked by a later event, 2 freed by one
-  std::vector<float> distance;         ///< to the nearest occupied cell centre, <= kDistanceCap
+  std::vector<float> distance;         ///< d as the scenario measures it, <= kDistanceCap
   std::vector<float> u, v, w;          ///< current (m/s)
 
   std::size_t cells() const noexcept { return occupied.size(); }

@@ -780,7 +780,7 @@ class Loader {
     CostParams& p = s.params;
     if (present(c["obstacle"])) {
       const YAML::Node o = mapping(c["obstacle"], "cost.obstacle");
-      keys(o, "cost.obstacle", {"c", "r_min", "r_max"});
+      keys(o, "cost.obstacle", {"c", "r_min", "r_max", "distance"});
       if (present(o["c"])) p.c = non_negative(o["c"], "cost.obstacle.c");
       if (present(o["r_min"])) p.r_min = non_negative(o["r_min"], "cost.obstacle.r_min");
       if (present(o["r_max"])) p.r_max = non_negative(o["r_max"], "cost.obstacle.r_max");
@@ -792,6 +792,17 @@ class Loader {
       }
       if (p.r_min > p.r_max) {
         fail("cost.obstacle.r_min", "r_min " + num(p.r_min) + " > r_max " + num(p.r_max));
+      }
+      if (present(o["distance"])) {
+        const std::string m = string(o["distance"], "cost.obstacle.distance");
+        if (m == "centre") {
+          p.distance = DistanceMetric::kCentre;
+        } else if (m == "boundary") {
+          p.distance = DistanceMetric::kBoundary;
+        } else {
+          fail("cost.obstacle.distance",
+               "unknown distance \"" + m + "\" (expected centre or boundary)");
+        }
       }
     }
     if (present(c["turn"])) {
@@ -1046,14 +1057,17 @@ class Loader {
   }
 
   // Start and goal must be passable on the map the first plan sees (static
-  // obstacles, then after_moves 0 events): not blocked, not within r_min.
+  // obstacles, then after_moves 0 events): not blocked, not within r_min
+  // (d as cost.obstacle.distance measures it).
   void check_endpoint(const Scenario& s, const CellIn& p, const std::string& field) const {
     struct Change {
       const Box* box;
       bool blocked;
     };
     std::vector<Change> changes;
-    const auto r = static_cast<std::int32_t>(std::floor(s.params.r_min));
+    const bool boundary = s.params.distance == DistanceMetric::kBoundary;
+    // the reach of the r_min ball along an axis (boundary: |v_i| - 1/2 <= r_min)
+    const auto r = static_cast<std::int32_t>(std::floor(s.params.r_min + (boundary ? 0.5 : 0.0)));
     const Cell c = to_cell(p);
     auto near = [&](const Box& b) {
       return b.hi.x >= c.x - r && b.lo.x <= c.x + r && b.hi.y >= c.y - r && b.lo.y <= c.y + r &&
@@ -1079,7 +1093,11 @@ class Loader {
       for (std::int32_t dy = -r; dy <= r; ++dy) {
         for (std::int32_t dx = -r; dx <= r; ++dx) {
           const Cell q{c.x + dx, c.y + dy, c.z + dz};
-          const double d = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz));
+          auto t = [boundary](std::int32_t v) {
+            const double a = std::abs(v) - (boundary ? 0.5 : 0.0);
+            return a > 0.0 ? a * a : 0.0;
+          };
+          const double d = std::sqrt(t(dx) + t(dy) + t(dz));
           if (d > s.params.r_min || d >= best) continue;
           const Box* last = nullptr;
           bool blocked = false;
