@@ -179,7 +179,7 @@ std::vector<BadCase> bad_cases() {
       {"start_within_r_min_boundary",
        k2d + "obstacles: [{cell: [2, 1]}]\n" +
            "cost: {obstacle: {r_min: 0.5, r_max: 2, distance: boundary}}\n",
-       "start", "within cost.obstacle.r_min 0.5 of obstacles[0] (d = 0.5)"},
+       "start", "within cost.obstacle.r_min 0.5 of obstacles[0].cell (d = 0.5)"},
       {"speed_zero", k2d + "vehicle: {speed: 0}\n", "vehicle.speed", "not positive"},
       {"speed_negative", k2d + "vehicle: {speed: -1}\n", "vehicle.speed", "not positive"},
       // non-finite numbers
