@@ -82,11 +82,16 @@ int metric(Metric m, int x, int y, int z) {
 /// sorted by (4 d_b^2, z, y, x); a key per distinct value, and one more for
 /// every further 256 offsets of the same value (the rank is a byte).
 /// Written independently of distance_field.h. Indexed by (x+15, y+15, z+15).
+std::size_t key_slot(int x, int y, int z) {
+  const auto u = [](int a) { return static_cast<std::size_t>(a + 15); };
+  return (u(z) * 31U + u(y)) * 31U + u(x);
+}
+
 const std::vector<int>& boundary_keys(int dim) {
   static std::vector<int> keys[2];
   std::vector<int>& k = keys[dim - 2];
   if (!k.empty()) return k;
-  k.assign(31 * 31 * 31, -1);
+  k.assign(std::size_t{31} * 31U * 31U, -1);
   std::vector<Off> all;
   const int zr = dim == 3 ? 15 : 0;
   for (int z = -zr; z <= zr; ++z)
@@ -106,14 +111,14 @@ const std::vector<int>& boundary_keys(int dim) {
       last = o.d2;
     }
     ++rank;
-    k[static_cast<std::size_t>(((o.z + 15) * 31 + (o.y + 15)) * 31 + (o.x + 15))] = key;
+    k[key_slot(o.x, o.y, o.z)] = key;
   }
   return k;
 }
 
 int key_of(Metric m, int dim, int x, int y, int z) {
   if (m == Metric::kCentre) return metric(m, x, y, z);
-  return boundary_keys(dim)[static_cast<std::size_t>(((z + 15) * 31 + (y + 15)) * 31 + (x + 15))];
+  return boundary_keys(dim)[key_slot(x, y, z)];
 }
 
 /// Offsets v with 0 < key(v) <= max_key that the lemma cannot prove, for
