@@ -278,7 +278,7 @@ TEST(CostDistanceFieldLemma, BoundaryTable2D) { check_table<2>(255, Metric::kBou
 TEST(CostDistanceFieldLemma, BoundaryTable3D) {
   check_table<3>(g_full ? 255 : 50, Metric::kBoundary);
   // proven exact below key 46 in 3D (d_b sqrt(171) / 2 = 6.54, the offset
-  // (3, 6, 3)) and below key 49 in 2D (d_b 10.5, (10, 5))
+  // (3, 6, 3)) and below key 49 in 2D (d_b 10.51, (10, 5))
   EXPECT_EQ(table<3>(Metric::kBoundary).front().d2, 46);
   EXPECT_EQ(key_of(Metric::kBoundary, 3, 3, 6, 3), 46);
   EXPECT_EQ(metric(Metric::kBoundary, 3, 6, 3), 171);

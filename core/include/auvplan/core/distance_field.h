@@ -57,11 +57,11 @@
 // An outward offer may keep the key (a component 0 becoming 1) or, across a
 // split, lower it; the bucket queue takes that bucket next, and every queue
 // entry is still a strict improvement of a cell's (key, index). The lemma,
-// recomputed for this metric, leaves 8 offsets in 2D (from d_b 10.5) and
+// recomputed for this metric, leaves 8 offsets in 2D (from d_b 10.51) and
 // 3488 in 3D (from d_b 6.54): kBoundaryCorrections2/3, used as above.
 // Bounds: those of centre mode with the boundary ball and table (16 567
 // offsets in 3D, 777 in 2D at r_max 15; corrections none in 3D for r_max <
-// 6.54, in 2D for r_max < 10.5). Memory: 3D r_max 3, 2 B per cell + 16.3
+// 6.54, in 2D for r_max < 10.51). Memory: 3D r_max 3, 2 B per cell + 16.3
 // KiB; r_max 15, 2 B per cell + 403.8 KiB (queue at most 34 158 entries).
 #pragma once
 
@@ -247,7 +247,7 @@ class DistanceField {
   /// (>= 1 while repair_pending(); never more than max_units).
   /// Total work of a repair: a blocked cell costs one unit, plus
   /// ceil(corrections / kReadsPerUnit) (none in 3D for r_max < 7, none in 2D
-  /// for r_max < 13; boundary mode: 6.54 and 10.5), plus one unit per queue
+  /// for r_max < 13; boundary mode: 6.54 and 10.51), plus one unit per queue
   /// entry, i.e. per time a cell's code improves (key, then obstacle index;
   /// an entry whose cell has improved since is skipped in that unit); a
   /// freed cell costs one unit, plus (corrections in use) at most
