@@ -83,7 +83,10 @@ int metric(Metric m, int x, int y, int z) {
 /// every further 256 offsets of the same value (the rank is a byte).
 /// Written independently of distance_field.h. Indexed by (x+15, y+15, z+15).
 std::size_t key_slot(int x, int y, int z) {
-  const auto u = [](int a) { return static_cast<std::size_t>(a + 15); };
+  const auto u = [](int a) {
+    const int shifted = a + 15;  // 0 to 30
+    return static_cast<std::size_t>(shifted);
+  };
   return (u(z) * 31U + u(y)) * 31U + u(x);
 }
 
@@ -292,7 +295,8 @@ template <int kDim>
 int propagated(const auvplan::Grid<kDim>& g, const auvplan::Cell& q, int r2,
                Metric mt = Metric::kCentre) {
   const auvplan::Dims& d = g.dims();
-  const auto cells = static_cast<std::size_t>(d.width) * d.height * d.depth;
+  const auto cells = static_cast<std::size_t>(d.width) * static_cast<std::size_t>(d.height) *
+                     static_cast<std::size_t>(d.depth);
   auto id = [&](const auvplan::Cell& c) {
     const auto z = static_cast<std::size_t>(c.z);
     const auto y = static_cast<std::size_t>(c.y);
