@@ -18,6 +18,8 @@ add_library(auvplan_scenario STATIC
   cmd_plot.cpp
   cmd_export.cpp
   cmd_current_import.cpp
+  import_common.cpp
+  netcdf_file.cpp
   netcdf_header_check.cpp
   cmd_movingai.cpp
   cmd_tune.cpp)
