@@ -63,6 +63,17 @@ target_sources(tools_test PRIVATE geo_test.cpp mission_export_test.cpp rosmap_te
 auvplan_tools_test(tools_geo "Geo.*:RosMap.*")
 auvplan_tools_test(tools_mission_export "MissionExport.*")
 
+# Bathymetry import (NetCDF; GeoTIFF when GDAL was found: the fixture
+# writer in the test uses the GDAL API, and the GeoTIFF cases skip loudly
+# without it) and the bathymetry obstacle files.
+target_sources(tools_test PRIVATE bathy_import_test.cpp)
+if(TARGET GDAL::GDAL)
+  target_link_libraries(tools_test PRIVATE GDAL::GDAL)
+  target_compile_definitions(tools_test PRIVATE AUVPLAN_TEST_HAVE_GDAL=1)
+endif()
+auvplan_tools_test(tools_bathy_import "BathyImport.*:BathyFile.*")
+auvplan_tools_test(tools_bathy_hostile "BathyImportHostile.*")
+
 # Error texts, the summary's path and legend, plot's event layers.
 auvplan_tools_test(tools_cli_messages "CliMessages.*")
 # tools/run_example.sh --json: stdout is the JSON alone. It re-runs cmake

@@ -20,6 +20,9 @@ add_library(auvplan_scenario STATIC
   cmd_current_import.cpp
   import_common.cpp
   netcdf_file.cpp
+  cmd_bathy_import.cpp
+  bathy_file.cpp
+  elevation_raster.cpp
   netcdf_header_check.cpp
   cmd_movingai.cpp
   cmd_tune.cpp)

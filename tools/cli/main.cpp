@@ -24,6 +24,8 @@ const Command kCommands[] = {
      auvplan::cli::export_command},
     {"current", "import an ocean-current field (current import --help)",
      auvplan::cli::current_command},
+    {"bathy", "import a seabed elevation grid as obstacles (bathy import --help)",
+     auvplan::cli::bathy_command},
     {"movingai", "check the planner on a Moving AI .map/.scen set", auvplan::cli::movingai_command},
     {"tune", "search the cost parameters c, k, a over scenarios", auvplan::cli::tune_command},
     {"bench", "planner benchmark: workloads, baseline, scaling", auvplan::bench::bench_command},

@@ -218,6 +218,18 @@ json plot_json(const Scenario& s, const MapData& m, const RunResult& r) {
   o["u"] = vec(m.u);
   o["v"] = vec(m.v);
   o["w"] = vec(m.w);
+  if (s.seabed) {
+    // seabed depth (m, positive down) per column for the plot's shading
+    json sb = json::array();
+    for (const float x : *s.seabed) {
+      if (std::isnan(x)) {
+        sb.push_back(nullptr);
+      } else {
+        sb.push_back(std::round(static_cast<double>(x) * 10.0) / 10.0);
+      }
+    }
+    o["seabed"] = sb;
+  }
   o["run"] = run_json(r);
   return o;
 }

@@ -17,6 +17,7 @@
 #include "auvplan/core/current_field.h"
 #include "auvplan/core/distance_field.h"
 #include "auvplan/core/grid.h"
+#include "bathy_file.h"
 #include "current_file.h"
 
 namespace auvplan::cli {
@@ -192,6 +193,7 @@ class Loader {
     }
     check_endpoint(s, start_, "start");
     check_endpoint(s, goal_, "goal");
+    s.seabed = seabed_;
     return s;
   }
 
@@ -467,17 +469,17 @@ class Loader {
   }
 
   // One obstacle entry: {box: ...}, {cell: ...} or (static only) {movingai: ...}
-  // or {rosmap: ...}.
+  // or {rosmap: ...} or {bathymetry: ...}.
   void obstacle(const YAML::Node& n, const std::string& field, bool allow_map,
                 std::vector<Box>& out) {
     mapping(n, field);
     if (allow_map) {
-      keys(n, field, {"box", "cell", "movingai", "rosmap"});
+      keys(n, field, {"box", "cell", "movingai", "rosmap", "bathymetry"});
     } else {
       keys(n, field, {"box", "cell"});
     }
     if (n.size() != 1) {
-      fail(field, allow_map ? "give exactly one of box, cell, movingai, rosmap"
+      fail(field, allow_map ? "give exactly one of box, cell, movingai, rosmap, bathymetry"
                             : "give exactly one of box, cell");
     }
     if (n["box"]) {
@@ -489,9 +491,51 @@ class Loader {
       out.push_back(Box{to_cell(c), to_cell(c), f});
     } else if (n["movingai"]) {
       movingai(n["movingai"], field + ".movingai", out);
-    } else {
+    } else if (n["rosmap"]) {
       rosmap(n["rosmap"], field + ".rosmap", out);
+    } else {
+      bathymetry(n["bathymetry"], field + ".bathymetry", out);
     }
+  }
+
+  // A bathymetry obstacle file (bathy_file.h, from `auvplan bathy import`):
+  // dims equal to the grid, its frame equal to geo: when both are given.
+  // Each row's runs of columns blocked from the same layer become one box.
+  void bathymetry(const YAML::Node& n, const std::string& field, std::vector<Box>& out) {
+    const std::string rel = string(n, field);
+    std::filesystem::path p(rel);
+    if (p.is_relative()) p = std::filesystem::path(file_).parent_path() / p;
+    if (std::filesystem::is_directory(p)) fail(field, rel + ": is a directory");
+    if (seabed_ != nullptr) fail(field, "a second bathymetry file (give one)");
+    BathyGrid g;
+    std::string error;
+    if (!read_bathy_file(p.string(), g, error)) fail(field, rel + ": " + error);
+    const std::int32_t depth = dim_ == 3 ? dims_.depth : 1;
+    if (g.dims.width != dims_.width || g.dims.height != dims_.height || g.dims.depth != depth) {
+      fail(field, rel + ": dims " + std::to_string(g.dims.width) + " x " +
+                      std::to_string(g.dims.height) + " x " + std::to_string(g.dims.depth) +
+                      " but grid.size is " + format_dims(dims_, dim_) +
+                      (dim_ == 2 ? " (depth 1 for 2D)" : ""));
+    }
+    if (g.has_frame && geo_ != nullptr &&
+        (std::fabs(g.lat0 - geo_->lat0) > 1e-9 || std::fabs(g.lon0 - geo_->lon0) > 1e-9 ||
+         std::fabs(g.cell_size - geo_->cell_size) > 1e-9 * geo_->cell_size)) {
+      fail(field, rel + ": frame " + num(g.lat0) + ", " + num(g.lon0) + ", " + num(g.cell_size) +
+                      " m differs from geo: (origin, cell_size): imported for another grid");
+    }
+    for (std::int32_t y = 0; y < g.dims.height; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(g.dims.width);
+      std::int32_t x = 0;
+      while (x < g.dims.width) {
+        const std::int32_t from = g.from[row + static_cast<std::size_t>(x)];
+        std::int32_t x1 = x;
+        while (x1 + 1 < g.dims.width && g.from[row + static_cast<std::size_t>(x1) + 1] == from)
+          ++x1;
+        if (from < depth) out.push_back(Box{Cell{x, y, from}, Cell{x1, y, depth - 1}, field});
+        x = x1 + 1;
+      }
+    }
+    seabed_ = std::make_shared<const std::vector<float>>(std::move(g.seabed));
   }
 
   // The ROS map_server format: a YAML file (image, resolution, origin,
@@ -1107,6 +1151,7 @@ class Loader {
   std::string file_;
   const std::string* text_ = nullptr;  // load_scenario_text: the file's contents
   const GeoRef* geo_ = nullptr;        // set once geo: is loaded
+  std::shared_ptr<const std::vector<float>> seabed_;  // from a bathymetry obstacle file
   int dim_ = 2;
   Dims dims_{};
   CellIn start_;

@@ -109,6 +109,9 @@ struct Scenario {
   WaypointSpec waypoints{};
   bool has_geo = false;  ///< `geo:` given (geo.h, docs/geo.md)
   GeoRef geo{};
+  /// Seabed depth (m, positive down; NaN no data) per column, index x + W y,
+  /// from an `obstacles: [{bathymetry: FILE}]` entry; null without one.
+  std::shared_ptr<const std::vector<float>> seabed;
 };
 
 /// Reads and validates `path`. Throws ScenarioError for every problem

@@ -16,6 +16,8 @@ int plot_command(const std::vector<std::string>& args);
 int export_command(const std::vector<std::string>& args);
 /// `auvplan current import FILE.nc ... -o field.txt`.
 int current_command(const std::vector<std::string>& args);
+/// `auvplan bathy import FILE.nc|FILE.tif ... -o bathy.txt`.
+int bathy_command(const std::vector<std::string>& args);
 /// `auvplan movingai MAP SCEN [--json]`.
 int movingai_command(const std::vector<std::string>& args);
 /// `auvplan tune SCENARIO... --objective S1|S2|S3|S3_moves|energy|weighted [--json]`.

@@ -9,6 +9,8 @@ events (red) or freed by them (green outline), the current as arrows, the
 initial path dashed, replans and the executed path solid, start and goal,
 metrics in the caption. 3D: a voxel perspective view plus xy, xz and yz
 projections (obstacle shading = fraction of the column that is blocked).
+With a bathymetry obstacle file the seabed depth is shaded under the map
+(2D, and the 3D xy projection) with a colour bar.
 Axes: x to the right, y up (cell centres at integer coordinates). The
 figure is exactly W x H pixels (PNG) or W/dpi x H/dpi inches (SVG, in pt).
 """
@@ -56,7 +58,30 @@ def load(path):
     for key in ("occupied", "event", "event_not_reached", "distance", "u", "v", "w"):
         d[key] = np.asarray(d[key], dtype=float).reshape(shape)
     d["W"], d["H"], d["D"] = w, h, depth
+    if d.get("seabed") is not None:  # per column, null = no data
+        d["seabed"] = np.array([np.nan if v is None else v for v in d["seabed"]],
+                               dtype=float).reshape((h, w))
+    else:
+        d["seabed"] = None
     return d
+
+
+def draw_seabed(ax, d, fig=None):
+    """Seabed depth (m, positive down) shaded under the map; land (depth <= 0)
+    is left to the obstacle layer."""
+    sb = d["seabed"]
+    if sb is None:
+        return
+    W, H = d["W"], d["H"]
+    water = np.where(sb > 0, sb, np.nan)
+    if not np.isfinite(water).any():
+        return
+    im = ax.imshow(water, origin="lower", extent=(-0.5, W - 0.5, -0.5, H - 0.5), cmap="Blues",
+                   interpolation="nearest", zorder=0.5)
+    if fig is not None:
+        cb = fig.colorbar(im, ax=ax, fraction=0.035, pad=0.02)
+        cb.set_label("seabed depth (m)", fontsize=8)
+        cb.ax.invert_yaxis()  # deeper down
 
 
 def paths(run):
@@ -107,6 +132,7 @@ def draw_layers_2d(ax, d):
     r_max = d["params"]["r_max"]
     W, H = d["W"], d["H"]
     ext = (-0.5, W - 0.5, -0.5, H - 0.5)
+    draw_seabed(ax, d, ax.figure)
     if r_max > 0:
         band = (dist <= r_max + 1e-6) & (occ == 0)
         ax.imshow(np.where(band, 1.0, np.nan), origin="lower", extent=ext,
@@ -190,8 +216,11 @@ def projection(ax, d, axes, label):
     n0 = [d["W"], d["H"], d["D"]][axes[0]]
     n1 = [d["W"], d["H"], d["D"]][axes[1]]
     ext = (-0.5, n0 - 0.5, -0.5, n1 - 0.5)
+    if axes == (0, 1):
+        draw_seabed(ax, d)
     ax.imshow(np.where(frac > 0, frac, np.nan), origin="lower", extent=ext, cmap="Greys",
-              vmin=0, vmax=1.2, interpolation="nearest")
+              vmin=0, vmax=1.2, interpolation="nearest", alpha=0.6 if d["seabed"] is not None
+              and axes == (0, 1) else 1.0)
     if evp.any():
         ax.imshow(np.where(evp, 1.0, np.nan), origin="lower", extent=ext,
                   cmap=ListedColormap([EVENT_ADD]), alpha=0.5, interpolation="nearest")
