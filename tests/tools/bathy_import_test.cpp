@@ -140,8 +140,8 @@ fs::path write_tif(const std::string& name, const Dem& d, bool with_crs = true) 
   GDALDatasetH src = GDALOpen(asc.c_str(), GA_ReadOnly);
   EXPECT_NE(src, nullptr) << asc;
   if (src == nullptr) return tif;
-  GDALDatasetH dst =
-      GDALCreateCopy(GDALGetDriverByName("GTiff"), tif.c_str(), src, FALSE, nullptr, nullptr, nullptr);
+  GDALDatasetH dst = GDALCreateCopy(GDALGetDriverByName("GTiff"), tif.c_str(), src, FALSE, nullptr,
+                                    nullptr, nullptr);
   EXPECT_NE(dst, nullptr) << tif;
   if (dst != nullptr && with_crs) {
     OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
@@ -161,7 +161,7 @@ fs::path write_tif(const std::string& name, const Dem& d, bool with_crs = true) 
 // What the brute force expects of one column.
 struct Expect {
   double top = -std::numeric_limits<double>::infinity();  ///< shallowest valid sample
-  std::size_t missing = 0;                                 ///< nodata samples used
+  std::size_t missing = 0;                                ///< nodata samples used
   bool known() const { return !std::isinf(top); }
 };
 
@@ -235,15 +235,15 @@ struct Case {
 };
 
 fs::path grid_file(const Case& c) {
-  std::string g = c.layers == 1 ? "grid: {size: [" + std::to_string(c.w) + ", " +
-                                      std::to_string(c.h) + "]}\n"
-                                : "grid: {size: [" + std::to_string(c.w) + ", " +
-                                      std::to_string(c.h) + ", " + std::to_string(c.layers) +
-                                      "]}\n";
+  std::string g = c.layers == 1
+                      ? "grid: {size: [" + std::to_string(c.w) + ", " + std::to_string(c.h) + "]}\n"
+                      : "grid: {size: [" + std::to_string(c.w) + ", " + std::to_string(c.h) + ", " +
+                            std::to_string(c.layers) + "]}\n";
   g += "geo: {origin: [" + num(kLat0) + ", " + num(kLon0) + "], cell_size: " + num(c.cell) +
        ", depth_step: " + num(c.depth_step) + ", z0_depth: " + num(c.z0) + "}\n";
   const fs::path p = dir() / (c.name + "_grid.yaml");
-  write_text(p, g + (c.layers == 1 ? "start: [0, 0]\ngoal: [1, 0]\n" : "start: [0, 0, 0]\ngoal: [1, 0, 0]\n"));
+  write_text(p, g + (c.layers == 1 ? "start: [0, 0]\ngoal: [1, 0]\n"
+                                   : "start: [0, 0, 0]\ngoal: [1, 0, 0]\n"));
   return p;
 }
 
@@ -259,8 +259,9 @@ json run_case(const Case& c) {
                                : write_nc(c.name, c.dem);
   const fs::path grid = grid_file(c);
   const fs::path out = dir() / (c.name + "_bathy.txt");
-  std::vector<std::string> args = {"bathy", "import", input.string(), "--grid", grid.string(),
-                                   "-o", out.string(), "--json", "--clearance", num(c.clearance)};
+  std::vector<std::string> args = {
+      "bathy", "import",     input.string(), "--grid",      grid.string(),
+      "-o",    out.string(), "--json",       "--clearance", num(c.clearance)};
   if (c.nodata_free) {
     args.push_back("--nodata");
     args.push_back("free");
@@ -315,9 +316,10 @@ json run_case(const Case& c) {
   }
   std::string text = read_text(grid);
   text = text.substr(0, text.find("start:"));
-  text += "start: " + free_cells[0] + "\ngoal: " + free_cells[1] +
-          "\ncost: {obstacle: {r_min: 0}}\nobstacles:\n  - {bathymetry: " +
-          out.filename().string() + "}\n";
+  text +=
+      "start: " + free_cells[0] + "\ngoal: " + free_cells[1] +
+      "\ncost: {obstacle: {r_min: 0}}\nobstacles:\n  - {bathymetry: " + out.filename().string() +
+      "}\n";
   const fs::path scen = dir() / (c.name + "_scenario.yaml");
   write_text(scen, text);
   std::set<std::tuple<int, int, int>> loaded;
@@ -438,17 +440,21 @@ TEST(BathyImport, BadInputNamesFileAndField) {
   const std::vector<Bad> bad = {
       {text, {}, "(file)", "neither NetCDF"},
       {dir() / "missing.nc", {}, "(file)", "cannot open"},
-      {write_nc("bad_units", d, "elevation", " elevation:units = \"ft\" ;"), {}, "elevation: units",
+      {write_nc("bad_units", d, "elevation", " elevation:units = \"ft\" ;"),
+       {},
+       "elevation: units",
        "not metres"},
-      {write_nc("bad_name", d, "topo_x", " topo_x:units = \"m\" ;"), {}, "no elevation variable",
+      {write_nc("bad_name", d, "topo_x", " topo_x:units = \"m\" ;"),
+       {},
+       "no elevation variable",
        "give --var"},
       {write_nc("bad_var", d), {"--var", "depth"}, "--var", "no variable named 'depth'"},
       {write_nc("bad_small", tiny), {}, "lon: grid cell [", "outside the data"},
       {write_nc("bad_flat", flat), {}, "lon: coordinate", "not strictly monotonic"},
   };
   for (const Bad& b : bad) {
-    std::vector<std::string> args = {"bathy", "import", b.file.string(), "--grid", grid.string(),
-                                     "-o", out.string()};
+    std::vector<std::string> args = {"bathy",       "import", b.file.string(), "--grid",
+                                     grid.string(), "-o",     out.string()};
     args.insert(args.end(), b.extra.begin(), b.extra.end());
     const Outcome o = run_cli(args);
     EXPECT_EQ(o.code, 3) << b.file << ": " << o.err;
@@ -461,7 +467,8 @@ TEST(BathyImport, BadInputNamesFileAndField) {
   const fs::path nc = write_nc("bad_ok", d);
   const fs::path nogeo = dir() / "nogeo.yaml";
   write_text(nogeo, "grid: {size: [4, 4]}\nstart: [0, 0]\ngoal: [1, 0]\n");
-  Outcome o = run_cli({"bathy", "import", nc.string(), "--grid", nogeo.string(), "-o", out.string()});
+  Outcome o =
+      run_cli({"bathy", "import", nc.string(), "--grid", nogeo.string(), "-o", out.string()});
   EXPECT_EQ(o.code, 3);
   EXPECT_NE(o.err.find(nogeo.string() + ": geo: missing"), std::string::npos) << o.err;
 #ifdef AUVPLAN_TEST_HAVE_GDAL
@@ -470,8 +477,8 @@ TEST(BathyImport, BadInputNamesFileAndField) {
   EXPECT_EQ(o.code, 3) << o.err;
   EXPECT_EQ(o.err.rfind(no_crs.string() + ": CRS: missing", 0), 0U) << o.err;
   const fs::path tif = write_tif("bad_var_tif", d);
-  o = run_cli({"bathy", "import", tif.string(), "--grid", grid.string(), "-o", out.string(), "--var",
-               "z"});
+  o = run_cli(
+      {"bathy", "import", tif.string(), "--grid", grid.string(), "-o", out.string(), "--var", "z"});
   EXPECT_EQ(o.code, 3);
   EXPECT_NE(o.err.find("--var: " + tif.string() + " is a GeoTIFF"), std::string::npos) << o.err;
 #else
@@ -541,8 +548,8 @@ TEST(BathyImportHostile, CrashInputsGiveExitThreeAndNoPartialOutput) {
 #ifdef AUVPLAN_TEST_HAVE_GDAL
   const fs::path tif = write_tif("hostile_tif", make_dem(9, 0.0004, 20, 20));
   ::setenv("AUVPLAN_TEST_IMPORT_FAULT", "abort", 1);
-  const Outcome o = run_cli({"bathy", "import", tif.string(), "--grid", grid.string(), "-o",
-                             out.string()});
+  const Outcome o =
+      run_cli({"bathy", "import", tif.string(), "--grid", grid.string(), "-o", out.string()});
   ::unsetenv("AUVPLAN_TEST_IMPORT_FAULT");
   EXPECT_EQ(o.code, 3) << o.err;
   EXPECT_NE(o.err.find(tif.string() + ": the GeoTIFF (GDAL) parser crashed: signal 6 (SIGABRT"),
@@ -573,12 +580,14 @@ TEST(BathyFile, LoaderChecks) {
   const std::string ok_body = "dims 3 2 1\nframe 43 5 50\n10 1\n10 1\nnan 0\n-3 0\n10 1\n10 1\n";
   EXPECT_EQ(error_with("auvplan-bathymetry 1\n" + ok_body), "(loaded)");
   const std::string where = (d / "s.yaml").string() + ": obstacles[0].bathymetry: b.txt: ";
-  EXPECT_EQ(error_with("auvplan-bathymetry 2\n"), where + "line 1: expected 'auvplan-bathymetry 1'");
+  EXPECT_EQ(error_with("auvplan-bathymetry 2\n"),
+            where + "line 1: expected 'auvplan-bathymetry 1'");
   EXPECT_EQ(error_with("auvplan-bathymetry 1\ndims 4 2 1\n" + ok_body.substr(11) + "1 1\n1 1\n"),
             where + "dims 4 x 2 x 1 but grid.size is 3 x 2 (depth 1 for 2D)");
   EXPECT_EQ(error_with("auvplan-bathymetry 1\ndims 3 2 1\nframe 43 5 60\n" + ok_body.substr(25)),
-            where + "frame 43, 5, 60 m differs from geo: (origin, cell_size): imported for "
-                    "another grid");
+            where +
+                "frame 43, 5, 60 m differs from geo: (origin, cell_size): imported for "
+                "another grid");
   EXPECT_EQ(error_with("auvplan-bathymetry 1\ndims 3 2 1\n10 1\n10 x\n"),
             where + "line 4: expected 'SEABED FROM' (metres or nan, a layer index)");
   EXPECT_EQ(error_with("auvplan-bathymetry 1\ndims 3 2 1\n10 2\n"),

@@ -72,7 +72,8 @@ bool read_bathy_file(const std::string& path, BathyGrid& out, std::string& error
   enum { kMagic, kDims, kBody } state = kMagic;
   std::size_t columns = 0;
   while (p < end) {
-    const char* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
+    const char* nl =
+        static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     const char* le = nl != nullptr ? nl : end;
     ++line;
     const char* q = p;
@@ -91,7 +92,8 @@ bool read_bathy_file(const std::string& path, BathyGrid& out, std::string& error
     if (state == kDims) {
       long d[3] = {0, 0, 0};
       bool ok = first == "dims";
-      for (long& x : d) ok = ok && bathy_file::to_long(word(q, le), x) && x >= 1 && x <= bathy_file::kMaxSide;
+      for (long& x : d)
+        ok = ok && bathy_file::to_long(word(q, le), x) && x >= 1 && x <= bathy_file::kMaxSide;
       ok = ok && word(q, le).empty();
       if (!ok) {
         error = line_error(line, "expected 'dims W H D' with 1 <= W, H, D <= 65536");
@@ -103,7 +105,8 @@ bool read_bathy_file(const std::string& path, BathyGrid& out, std::string& error
                                      " need more column lines than the file can hold");
         return false;
       }
-      g.dims = Dims{static_cast<std::int32_t>(d[0]), static_cast<std::int32_t>(d[1]), static_cast<std::int32_t>(d[2])};
+      g.dims = Dims{static_cast<std::int32_t>(d[0]), static_cast<std::int32_t>(d[1]),
+                    static_cast<std::int32_t>(d[2])};
       g.seabed.reserve(columns);
       g.from.reserve(columns);
       state = kBody;
@@ -130,8 +133,8 @@ bool read_bathy_file(const std::string& path, BathyGrid& out, std::string& error
       return false;
     }
     if (from < 0 || from > g.dims.depth) {
-      error = line_error(line, "FROM " + std::to_string(from) + " is outside 0.." +
-                                   std::to_string(g.dims.depth));
+      error = line_error(
+          line, "FROM " + std::to_string(from) + " is outside 0.." + std::to_string(g.dims.depth));
       return false;
     }
     if (g.seabed.size() == columns) {

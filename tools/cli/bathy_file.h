@@ -22,7 +22,7 @@ struct BathyGrid {
   Dims dims{};  ///< depth 1 for 2D
   bool has_frame = false;
   double lat0 = 0.0, lon0 = 0.0, cell_size = 0.0;
-  std::vector<float> seabed;        ///< per column, index x + W y; NaN = no data
+  std::vector<float> seabed;       ///< per column, index x + W y; NaN = no data
   std::vector<std::int32_t> from;  ///< per column, in [0, D]
 };
 

@@ -12,6 +12,7 @@
 #include <functional>
 #include <iostream>
 #include <limits>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -71,10 +72,8 @@ const char* const kBathyHelp =
     "\n"
     "exit status: 0 written, 3 invalid input, 1 bad command line\n";
 
-struct Options {
-  std::string in, grid, out, var;
-  bool have_origin = false;
-  double lat0 = 0.0, lon0 = 0.0, cell = 0.0;
+struct Options : ImportArgs {
+  std::string var;
   bool have_depth = false;
   double depth = 0.0;
   bool have_range = false;
@@ -83,7 +82,6 @@ struct Options {
   bool nodata_blocked = true;
   bool geotiff = false;  ///< by the file's signature (sniff())
   std::string write_to;
-  ParseLimits limits;
 };
 
 enum class Format { kNetcdf, kGeotiff };
@@ -114,10 +112,10 @@ void sample_range(const std::vector<double>& c, double lo, double hi, double t, 
     a = static_cast<std::size_t>(std::lower_bound(c.begin(), c.end(), lo) - c.begin());
     b = static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), hi) - c.begin());
   } else {
-    a = static_cast<std::size_t>(
-        std::lower_bound(c.begin(), c.end(), hi, std::greater<double>()) - c.begin());
-    b = static_cast<std::size_t>(
-        std::upper_bound(c.begin(), c.end(), lo, std::greater<double>()) - c.begin());
+    a = static_cast<std::size_t>(std::lower_bound(c.begin(), c.end(), hi, std::greater<double>()) -
+                                 c.begin());
+    b = static_cast<std::size_t>(std::upper_bound(c.begin(), c.end(), lo, std::greater<double>()) -
+                                 c.begin());
   }
   if (a < b) {
     i0 = a;
@@ -158,9 +156,9 @@ nlohmann::ordered_json import(const Options& o) {
       throw ImportError(o.grid + ": geo: missing: give --depth-range A:B for the layers");
     for (std::int32_t z = 0; z < layers; ++z) {
       layer_depth[static_cast<std::size_t>(z)] =
-          s.has_geo ? geo.z0_depth + z * geo.depth_step
-                    : (layers == 1 ? o.depth_a
-                                   : o.depth_a + (o.depth_b - o.depth_a) * z / (layers - 1));
+          s.has_geo
+              ? geo.z0_depth + z * geo.depth_step
+              : (layers == 1 ? o.depth_a : o.depth_a + (o.depth_b - o.depth_a) * z / (layers - 1));
     }
   } else {
     if (o.have_range) throw ImportError("--depth-range: for a 3D grid; " + o.grid + " is 2D");
@@ -186,8 +184,8 @@ nlohmann::ordered_json import(const Options& o) {
     }
     if (!r.project(lat, lon, dx, dy)) {
       char buf[160];
-      std::snprintf(buf, sizeof buf, ": CRS: cannot transform %.6f, %.6f (WGS84) to the raster's CRS",
-                    lat, lon);
+      std::snprintf(buf, sizeof buf,
+                    ": CRS: cannot transform %.6f, %.6f (WGS84) to the raster's CRS", lat, lon);
       throw ImportError(path + buf);
     }
   };
@@ -239,7 +237,8 @@ nlohmann::ordered_json import(const Options& o) {
         const bool on_x = cx < x_lo || cx > x_hi;
         char buf[320];
         std::snprintf(buf, sizeof buf,
-                      ": %s: grid cell [%d, %d] (%s %.6f) is outside the data's %g to %g", (on_x ? r.x_name : r.y_name).c_str(), x, y,
+                      ": %s: grid cell [%d, %d] (%s %.6f) is outside the data's %g to %g",
+                      (on_x ? r.x_name : r.y_name).c_str(), x, y,
                       on_x ? (r.geographic ? "longitude" : "x") : (r.geographic ? "latitude" : "y"),
                       on_x ? cx : cy, on_x ? x_lo : y_lo, on_x ? x_hi : y_hi);
         throw ImportError(path + buf);
@@ -276,7 +275,8 @@ nlohmann::ordered_json import(const Options& o) {
         }
       }
       dropped += missing;
-      const std::size_t col = static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
+      const std::size_t col =
+          static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
       std::int32_t from = layers;
       if (std::isinf(top)) {
         ++unknown;
@@ -292,7 +292,9 @@ nlohmann::ordered_json import(const Options& o) {
           shallowest = std::min(shallowest, seabed);
           deepest = std::max(deepest, seabed);
           from = 0;
-          while (from < layers && !(layer_depth[static_cast<std::size_t>(from)] + o.clearance > seabed)) ++from;
+          while (from < layers &&
+                 !(layer_depth[static_cast<std::size_t>(from)] + o.clearance > seabed))
+            ++from;
         }
       }
       g.from[col] = from;
@@ -315,8 +317,8 @@ nlohmann::ordered_json import(const Options& o) {
                 o.clearance, o.nodata_blocked ? "obstacle" : "free");
   const std::vector<std::string> comments = {
       "imported by auvplan bathy import from " + o.in + " (" + r.format + ", " + r.name + ")",
-      origin,
-      "seabed: the shallowest sample in the column's footprint (metres, positive down)", rule,
+      origin, "seabed: the shallowest sample in the column's footprint (metres, positive down)",
+      rule,
       std::to_string(land) + " land columns, " + std::to_string(unknown) + " without data, " +
           std::to_string(dropped) + " nodata samples left out"};
   if (!write_bathy_file(o.write_to, g, comments)) throw ImportError(o.out + ": cannot write");
@@ -353,66 +355,25 @@ int bathy_command(const std::vector<std::string>& args) {
     return kExitUsage;
   }
   bathy_import::Options o;
-  bool as_json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kBathyHelp;
-      return 0;
-    }
-    if (a == "--json") {
-      as_json = true;
-      continue;
-    }
-    const bool takes = a == "--grid" || a == "-o" || a == "--var" || a == "--origin" ||
-                       a == "--cell-size" || a == "--depth" || a == "--depth-range" ||
-                       a == "--clearance" || a == "--nodata" || a == "--max-memory" ||
-                       a == "--max-cpu";
-    if (takes) {
-      if (i + 1 >= args.size()) {
-        std::cerr << "auvplan bathy import: " << a << " needs a value\n";
-        return kExitUsage;
-      }
-      const std::string& v = args[++i];
-      bool ok = true;
-      if (a == "--grid") o.grid = v;
-      if (a == "-o") o.out = v;
-      if (a == "--var") o.var = v;
-      if (a == "--origin")
-        ok = o.have_origin = parse_pair(v, ',', o.lat0, o.lon0) && std::fabs(o.lat0) <= 90.0 &&
-                             std::fabs(o.lon0) <= 180.0;
-      if (a == "--cell-size") ok = parse_number(v, o.cell) && o.cell > 0.0;
-      if (a == "--depth") ok = o.have_depth = parse_number(v, o.depth) && o.depth >= 0.0;
-      if (a == "--depth-range")
-        ok = o.have_range = parse_pair(v, ':', o.depth_a, o.depth_b) && o.depth_a >= 0.0 &&
-                            o.depth_b >= o.depth_a;
-      if (a == "--clearance") ok = parse_number(v, o.clearance) && o.clearance >= 0.0;
-      if (a == "--nodata") {
-        ok = v == "obstacle" || v == "free";
-        o.nodata_blocked = v != "free";
-      }
-      if (a == "--max-memory") ok = parse_limit(v, 64, 1UL << 20, o.limits.max_memory_mb);
-      if (a == "--max-cpu") ok = parse_limit(v, 1, 86400, o.limits.max_cpu_s);
-      if (!ok) {
-        std::cerr << "auvplan bathy import: bad value for " << a << ": '" << v << "'\n";
-        return kExitUsage;
-      }
-      continue;
-    }
-    if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan bathy import: unknown option " << a << "\n" << kBathyHelp;
-      return kExitUsage;
-    }
-    if (!o.in.empty()) {
-      std::cerr << "auvplan bathy import: one input file only\n";
-      return kExitUsage;
-    }
-    o.in = a;
-  }
-  if (o.in.empty() || o.grid.empty() || o.out.empty()) {
-    std::cerr << "auvplan bathy import: need FILE, --grid and -o\n" << kBathyHelp;
-    return kExitUsage;
-  }
+  const int code = parse_import_args(
+      args, "auvplan bathy import", kBathyHelp,
+      {"--var", "--depth", "--depth-range", "--clearance", "--nodata"},
+      [&o](const std::string& a, const std::string& v) {
+        bool ok = true;
+        if (a == "--var") o.var = v;
+        if (a == "--depth") ok = o.have_depth = parse_number(v, o.depth) && o.depth >= 0.0;
+        if (a == "--depth-range")
+          ok = o.have_range = parse_pair(v, ':', o.depth_a, o.depth_b) && o.depth_a >= 0.0 &&
+                              o.depth_b >= o.depth_a;
+        if (a == "--clearance") ok = parse_number(v, o.clearance) && o.clearance >= 0.0;
+        if (a == "--nodata") {
+          ok = v == "obstacle" || v == "free";
+          o.nodata_blocked = v != "free";
+        }
+        return ok ? 0 : kExitUsage;
+      },
+      o);
+  if (code >= 0) return code;
   o.write_to = temp_output_path(o.out);
   ImportResult r;
   try {
@@ -428,24 +389,14 @@ int bathy_command(const std::vector<std::string>& args) {
   } catch (const ImportError& e) {
     r = ImportResult{3, e.what()};
   }
-  if (r.code != 0) {
-    std::cerr << r.text << "\n";
-    if (as_json) {
-      const nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", r.text}};
-      std::cout << json_text(j) << "\n";
-    }
-    return 3;
-  }
-  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.text);
-  if (as_json) {
-    std::cout << json_text(j) << "\n";
-  } else {
-    std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
-              << j["dims"][2] << " cells, " << j["blocked_cells"] << " blocked ("
-              << j["land"] << " land columns, " << j["unknown"] << " without data, "
-              << j["nodata_dropped"] << " nodata samples left out)\n";
-  }
-  return 0;
+  return report_import(r, o.as_json, [&o](const nlohmann::ordered_json& j) {
+    std::ostringstream line;
+    line << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
+         << j["dims"][2] << " cells, " << j["blocked_cells"] << " blocked (" << j["land"]
+         << " land columns, " << j["unknown"] << " without data, " << j["nodata_dropped"]
+         << " nodata samples left out)";
+    return line.str();
+  });
 }
 
 }  // namespace auvplan::cli

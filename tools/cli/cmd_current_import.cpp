@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -64,17 +65,13 @@ const char* const kCurrentImportHelp =
 
 #ifdef AUVPLAN_HAVE_NETCDF
 
-struct Options {
-  std::string nc, grid, out;
+struct Options : ImportArgs {  // `in` is the NetCDF file
   std::string u, v, w;
   bool have_time = false;
   double time = 0.0;
   bool have_depth = false;
   double depth_a = 0.0, depth_b = 0.0;
-  bool have_origin = false;
-  double lat0 = 0.0, lon0 = 0.0, cell = 0.0;
   std::string write_to;  ///< where import() writes (a temporary renamed to `out`)
-  ParseLimits limits;
 };
 
 nlohmann::ordered_json import(const Options& o) {
@@ -89,7 +86,7 @@ nlohmann::ordered_json import(const Options& o) {
   const GeoRef geo = import_georef(s, o.have_origin, o.lat0, o.lon0, o.cell);
   const GeoFrame frame(geo);
   const bool geo_layers = s.dim == 3 && s.has_geo;  // layer depths from geo:
-  NcFile nc(o.nc);
+  NcFile nc(o.in);
   auto pick = [&](const std::string& given, const char* standard, bool required) {
     const std::string key = given.empty() ? standard : given;
     const int id = nc.find(key);
@@ -334,7 +331,7 @@ nlohmann::ordered_json import(const Options& o) {
                 "origin %.9f, %.9f (cell [0, 0]), cell size %g m, WGS84 tangent plane", geo.lat0,
                 geo.lon0, geo.cell_size);
   std::vector<std::string> comments = {
-      "imported by auvplan current import from " + o.nc,
+      "imported by auvplan current import from " + o.in,
       std::string("u = ") + vars[0].name + ", v = " + vars[1].name +
           (vars.size() > 2 ? ", w = -" + vars[2].name + " (z down)" : ", w = 0"),
       origin,
@@ -373,84 +370,34 @@ int current_command(const std::vector<std::string>& args) {
   return 3;
 #else
   Options o;
-  bool as_json = false;
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "-h" || a == "--help") {
-      std::cout << kCurrentImportHelp;
-      return 0;
-    }
-    if (a == "--json") {
-      as_json = true;
-      continue;
-    }
-    const bool takes = a == "--u" || a == "--v" || a == "--w" || a == "--time" ||
-                       a == "--depth-range" || a == "--grid" || a == "--origin" ||
-                       a == "--cell-size" || a == "-o" || a == "--max-memory" || a == "--max-cpu";
-    if (takes) {
-      if (i + 1 >= args.size()) {
-        std::cerr << "auvplan current import: " << a << " needs a value\n";
-        return kExitUsage;
-      }
-      const std::string& v = args[++i];
-      bool ok = true;
-      if (a == "--u") o.u = v;
-      if (a == "--v") o.v = v;
-      if (a == "--w") o.w = v;
-      if (a == "--grid") o.grid = v;
-      if (a == "-o") o.out = v;
-      if (a == "--time") ok = o.have_time = parse_number(v, o.time);
-      if (a == "--depth-range") ok = o.have_depth = parse_pair(v, ':', o.depth_a, o.depth_b);
-      if (a == "--origin")
-        ok = o.have_origin = parse_pair(v, ',', o.lat0, o.lon0) && std::fabs(o.lat0) <= 90.0 &&
-                             std::fabs(o.lon0) <= 180.0;
-      if (a == "--cell-size") ok = parse_number(v, o.cell) && o.cell > 0.0;
-      if (a == "--max-memory") ok = parse_limit(v, 64, 1UL << 20, o.limits.max_memory_mb);
-      if (a == "--max-cpu") ok = parse_limit(v, 1, 86400, o.limits.max_cpu_s);
-      if (!ok) {
-        std::cerr << "auvplan current import: bad value for " << a << ": '" << v << "'\n";
-        return a == "--depth-range" || a == "--time" ? 3 : kExitUsage;
-      }
-      continue;
-    }
-    if (!a.empty() && a[0] == '-') {
-      std::cerr << "auvplan current import: unknown option " << a << "\n" << kCurrentImportHelp;
-      return kExitUsage;
-    }
-    if (!o.nc.empty()) {
-      std::cerr << "auvplan current import: one NetCDF file only\n";
-      return kExitUsage;
-    }
-    o.nc = a;
-  }
-  if (o.nc.empty() || o.grid.empty() || o.out.empty()) {
-    std::cerr << "auvplan current import: need FILE.nc, --grid and -o\n" << kCurrentImportHelp;
-    return kExitUsage;
-  }
+  const int code = parse_import_args(
+      args, "auvplan current import", kCurrentImportHelp,
+      {"--u", "--v", "--w", "--time", "--depth-range"},
+      [&o](const std::string& a, const std::string& v) {
+        if (a == "--u") o.u = v;
+        if (a == "--v") o.v = v;
+        if (a == "--w") o.w = v;
+        if (a == "--time") o.have_time = parse_number(v, o.time);
+        if (a == "--depth-range") o.have_depth = parse_pair(v, ':', o.depth_a, o.depth_b);
+        const bool bad = (a == "--time" && !o.have_time) || (a == "--depth-range" && !o.have_depth);
+        return bad ? 3 : 0;
+      },
+      o);
+  if (code >= 0) return code;
   // Written to a temporary next to the output, renamed over it on success:
   // FIELD.txt is never left half-written, whatever happens to the parser.
   o.write_to = temp_output_path(o.out);
   const ImportResult r = commit_output(
-      run_import_isolated(o.nc, "NetCDF", o.limits, [&o] { return json_text(import(o)); }),
+      run_import_isolated(o.in, "NetCDF", o.limits, [&o] { return json_text(import(o)); }),
       o.write_to, o.out);
-  if (r.code != 0) {
-    std::cerr << r.text << "\n";
-    if (as_json) {
-      nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", r.text}};
-      std::cout << json_text(j) << "\n";
-    }
-    return 3;
-  }
-  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.text);
-  if (as_json) {
-    std::cout << json_text(j) << "\n";
-  } else {
-    std::cout << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
-              << j["dims"][2] << " cells, " << j["unknown"]
-              << " unknown (land or fill: zero current), max speed |(u, v, w)| " << j["max_speed"]
-              << " m/s\n";
-  }
-  return 0;
+  return report_import(r, o.as_json, [&o](const nlohmann::ordered_json& j) {
+    std::ostringstream line;
+    line << "wrote " << o.out << ": " << j["dims"][0] << " x " << j["dims"][1] << " x "
+         << j["dims"][2] << " cells, " << j["unknown"]
+         << " unknown (land or fill: zero current), max speed |(u, v, w)| " << j["max_speed"]
+         << " m/s";
+    return line.str();
+  });
 #endif
 }
 

@@ -2,9 +2,9 @@
 // (built only when CMake found GDAL). `auvplan` dlopens it in the importer's
 // sandboxed child only (elevation_raster.cpp), so that the ~70 shared
 // libraries GDAL pulls in are not loaded by every other auvplan command.
-#include <gdal.h>
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <gdal.h>
 #include <ogr_srs_api.h>
 
 #include <cmath>
@@ -29,8 +29,7 @@ struct GeotiffError {
   std::string what;
 };
 
-[[noreturn]] void fail(const std::string& path, const std::string& field,
-                       const std::string& why) {
+[[noreturn]] void fail(const std::string& path, const std::string& field, const std::string& why) {
   throw GeotiffError{path + ": " + field + ": " + why};
 }
 
@@ -55,8 +54,9 @@ ElevationRaster read(const std::string& path) {
   const int nx = GDALGetRasterXSize(ds.get());
   const int ny = GDALGetRasterYSize(ds.get());
   if (GDALGetRasterCount(ds.get()) < 1) fail(path, "band 1", "the file has no raster band");
-  if (nx < 2 || ny < 2) fail(path, "size", std::to_string(nx) + " x " + std::to_string(ny) +
-                                         " pixels: need at least 2 x 2");
+  if (nx < 2 || ny < 2)
+    fail(path, "size",
+         std::to_string(nx) + " x " + std::to_string(ny) + " pixels: need at least 2 x 2");
   double gt[6] = {0, 1, 0, 0, 0, 1};
   if (GDALGetGeoTransform(ds.get(), gt) != CE_None)
     fail(path, "geotransform", "missing (the raster is not georeferenced)");

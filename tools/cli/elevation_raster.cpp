@@ -29,10 +29,10 @@ int pick_variable(const NcFile& nc, const std::string& var) {
     if (id < 0) nc.fail("--var: no variable named '" + var + "' (nor one with that standard_name)");
     return id;
   }
-  for (const char* key : {"elevation", "z", "Band1", "height", "topo", "bathymetry",
-                          "height_above_mean_sea_level", "height_above_reference_ellipsoid",
-                          "altitude", "sea_floor_depth_below_sea_surface",
-                          "sea_floor_depth_below_geoid", "sea_floor_depth"}) {
+  for (const char* key :
+       {"elevation", "z", "Band1", "height", "topo", "bathymetry", "height_above_mean_sea_level",
+        "height_above_reference_ellipsoid", "altitude", "sea_floor_depth_below_sea_surface",
+        "sea_floor_depth_below_geoid", "sea_floor_depth"}) {
     const int id = nc.find(key);
     if (id >= 0) return id;
   }

@@ -14,8 +14,8 @@
 namespace auvplan::cli {
 
 struct ElevationRaster {
-  std::string format;  ///< "NetCDF" or "GeoTIFF"
-  std::string name;    ///< the variable (NetCDF) or "band 1" (GeoTIFF)
+  std::string format;          ///< "NetCDF" or "GeoTIFF"
+  std::string name;            ///< the variable (NetCDF) or "band 1" (GeoTIFF)
   std::string x_name, y_name;  ///< the coordinate variables / axes, for messages
   /// Sample coordinates, strictly monotonic, at least 2 each: longitude and
   /// latitude in degrees, or the projected CRS's x and y.

@@ -20,6 +20,9 @@
 #include <new>
 #include <vector>
 
+#include "commands.h"
+#include "output.h"
+
 namespace auvplan::cli {
 namespace import_common {
 namespace {
@@ -214,8 +217,7 @@ GeoRef import_georef(const Scenario& s, bool have_origin, double lat0, double lo
   geo.lat0 = lat0;
   geo.lon0 = lon0;
   geo.cell_size = cell_size;
-  const double reach =
-      std::hypot((s.dims.width - 1) * cell_size, (s.dims.height - 1) * cell_size);
+  const double reach = std::hypot((s.dims.width - 1) * cell_size, (s.dims.height - 1) * cell_size);
   if (reach > kMaxGeoExtent) {
     char buf[200];
     std::snprintf(buf, sizeof buf,
@@ -291,8 +293,7 @@ ImportResult run_import_isolated(const std::string& input, const std::string& pa
   const std::string limits = " (limits: " + std::to_string(lim.max_memory_mb) + " MB, " +
                              std::to_string(lim.max_cpu_s) + " s CPU)";
   if (timed_out) {
-    return ImportResult{3, input + ": parsing took over " +
-                               std::to_string(2 * lim.max_cpu_s + 10) +
+    return ImportResult{3, input + ": parsing took over " + std::to_string(2 * lim.max_cpu_s + 10) +
                                " s of wall time; the parsing process was killed"};
   }
   if (WIFSIGNALED(status)) {
@@ -319,6 +320,88 @@ std::string temp_output_path(const std::string& out) {
   const std::string dir = slash == std::string::npos ? "" : out.substr(0, slash + 1);
   const std::string base = slash == std::string::npos ? out : out.substr(slash + 1);
   return dir + "." + base + ".tmp-" + std::to_string(::getpid());
+}
+
+int parse_import_args(const std::vector<std::string>& args, const std::string& command,
+                      const char* help, const std::vector<std::string>& own,
+                      const ImportOption& take, ImportArgs& o) {
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help") {
+      std::cout << help;
+      return 0;
+    }
+    if (a == "--json") {
+      o.as_json = true;
+      continue;
+    }
+    const bool mine = std::find(own.begin(), own.end(), a) != own.end();
+    const bool takes = mine || a == "--grid" || a == "--origin" || a == "--cell-size" ||
+                       a == "-o" || a == "--max-memory" || a == "--max-cpu";
+    if (takes) {
+      if (i + 1 >= args.size()) {
+        std::cerr << command << ": " << a << " needs a value\n";
+        return kExitUsage;
+      }
+      const std::string& v = args[++i];
+      int code = 0;
+      if (mine) {
+        code = take(a, v);
+      } else if (a == "--grid") {
+        o.grid = v;
+      } else if (a == "-o") {
+        o.out = v;
+      } else if (a == "--origin") {
+        o.have_origin = parse_pair(v, ',', o.lat0, o.lon0) && std::fabs(o.lat0) <= 90.0 &&
+                        std::fabs(o.lon0) <= 180.0;
+        code = o.have_origin ? 0 : kExitUsage;
+      } else if (a == "--cell-size") {
+        code = parse_number(v, o.cell) && o.cell > 0.0 ? 0 : kExitUsage;
+      } else if (a == "--max-memory") {
+        code = parse_limit(v, 64, 1UL << 20, o.limits.max_memory_mb) ? 0 : kExitUsage;
+      } else {
+        code = parse_limit(v, 1, 86400, o.limits.max_cpu_s) ? 0 : kExitUsage;
+      }
+      if (code != 0) {
+        std::cerr << command << ": bad value for " << a << ": '" << v << "'\n";
+        return code;
+      }
+      continue;
+    }
+    if (!a.empty() && a[0] == '-') {
+      std::cerr << command << ": unknown option " << a << "\n" << help;
+      return kExitUsage;
+    }
+    if (!o.in.empty()) {
+      std::cerr << command << ": one input file only\n";
+      return kExitUsage;
+    }
+    o.in = a;
+  }
+  if (o.in.empty() || o.grid.empty() || o.out.empty()) {
+    std::cerr << command << ": need FILE, --grid and -o\n" << help;
+    return kExitUsage;
+  }
+  return -1;
+}
+
+int report_import(const ImportResult& r, bool as_json,
+                  const std::function<std::string(const nlohmann::ordered_json&)>& line) {
+  if (r.code != 0) {
+    std::cerr << r.text << "\n";
+    if (as_json) {
+      const nlohmann::ordered_json j = {{"status", "invalid_input"}, {"error", r.text}};
+      std::cout << json_text(j) << "\n";
+    }
+    return 3;
+  }
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(r.text);
+  if (as_json) {
+    std::cout << json_text(j) << "\n";
+  } else {
+    std::cout << line(j) << "\n";
+  }
+  return 0;
 }
 
 ImportResult commit_output(ImportResult r, const std::string& tmp, const std::string& out) {

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "geo.h"
 #include "scenario.h"
 
@@ -85,6 +87,34 @@ ImportResult run_import_isolated(const std::string& input, const std::string& pa
 /// Where an importer writes before the rename: ".NAME.tmp-PID" next to
 /// `out`. O(length).
 std::string temp_output_path(const std::string& out);
+
+/// The options both importers take: FILE, --grid, -o, --origin,
+/// --cell-size, --max-memory, --max-cpu, --json.
+struct ImportArgs {
+  std::string in, grid, out;
+  bool have_origin = false;
+  double lat0 = 0.0, lon0 = 0.0, cell = 0.0;
+  ParseLimits limits;
+  bool as_json = false;
+};
+
+/// One importer's own value option: returns 0 if taken, else the exit code
+/// for a bad value (kExitUsage, or 3 when the value is bad input).
+using ImportOption = std::function<int(const std::string& name, const std::string& value)>;
+
+/// Parses `args` after "import" for `command` (e.g. "auvplan bathy
+/// import"): the common options into `a`, the names in `own` (each takes a
+/// value) through `take`. Returns -1 to go on, or the exit code after
+/// printing the message (0 for --help, which prints `help`). O(args).
+int parse_import_args(const std::vector<std::string>& args, const std::string& command,
+                      const char* help, const std::vector<std::string>& own,
+                      const ImportOption& take, ImportArgs& a);
+
+/// Prints a finished import: the error (and with --json its JSON) on
+/// failure, exit 3; else the JSON summary with --json or `line(summary)`,
+/// exit 0. O(summary size).
+int report_import(const ImportResult& r, bool as_json,
+                  const std::function<std::string(const nlohmann::ordered_json&)>& line);
 
 /// After run_import_isolated: on success renames `tmp` over `out` (a rename
 /// failure becomes code 3 with the reason); on failure removes `tmp`. The

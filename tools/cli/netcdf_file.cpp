@@ -37,8 +37,7 @@ NcFile::NcFile(const std::string& path) : path_(path) {
   }
   const int st = nc_open(path.c_str(), NC_NOWRITE, &id_);
   if (st == NC_ENOMEM) throw MemoryLimitError(path + ": " + nc_strerror(st));
-  if (st != NC_NOERR)
-    throw ImportError(path + ": cannot open as NetCDF (" + nc_strerror(st) + ")");
+  if (st != NC_NOERR) throw ImportError(path + ": cannot open as NetCDF (" + nc_strerror(st) + ")");
 }
 
 NcFile::~NcFile() { (void)nc_close(id_); }
@@ -136,8 +135,7 @@ Var NcFile::read(int v) const {
     } else if (axis == "Y" || sn == "latitude" || units.rfind("degrees_north", 0) == 0 ||
                units == "degree_north" || lower == "lat" || lower == "latitude") {
       di.axis = Axis::kY;
-    } else if (axis == "Z" || sn == "depth" || lower == "depth" || lower == "z" ||
-               lower == "lev") {
+    } else if (axis == "Z" || sn == "depth" || lower == "depth" || lower == "z" || lower == "lev") {
       di.axis = Axis::kZ;
     } else if (axis == "T" || sn == "time" || lower == "time" || lower == "t") {
       di.axis = Axis::kT;

@@ -33,7 +33,7 @@ struct Var {
   std::string name;
   int id = -1;
   std::vector<DimInfo> dims;
-  std::vector<double> data;  ///< unpacked, C order of dims; NaN where fill / missing
+  std::vector<double> data;    ///< unpacked, C order of dims; NaN where fill / missing
   std::size_t fill_count = 0;  ///< values that were fill / missing / non-finite
 };
 

@@ -1149,8 +1149,8 @@ class Loader {
   }
 
   std::string file_;
-  const std::string* text_ = nullptr;  // load_scenario_text: the file's contents
-  const GeoRef* geo_ = nullptr;        // set once geo: is loaded
+  const std::string* text_ = nullptr;                 // load_scenario_text: the file's contents
+  const GeoRef* geo_ = nullptr;                       // set once geo: is loaded
   std::shared_ptr<const std::vector<float>> seabed_;  // from a bathymetry obstacle file
   int dim_ = 2;
   Dims dims_{};

@@ -78,8 +78,8 @@ def draw_seabed(ax, d, fig=None):
         return
     im = ax.imshow(water, origin="lower", extent=(-0.5, W - 0.5, -0.5, H - 0.5), cmap="Blues",
                    interpolation="nearest", zorder=0.5)
-    if fig is not None:
-        cb = fig.colorbar(im, ax=ax, fraction=0.035, pad=0.02)
+    if fig is not None:  # the 2D layout: a bar between the map and the legend
+        cb = fig.colorbar(im, cax=fig.add_axes([0.745, 0.12, 0.015, 0.80]))
         cb.set_label("seabed depth (m)", fontsize=8)
         cb.ax.invert_yaxis()  # deeper down
 
@@ -196,7 +196,8 @@ def plot_2d(fig, d):
         ax.plot(p[:, 0], p[:, 1], **STYLE[kind])
     ax.plot(*d["start"], marker="o", color="#2ca02c", markersize=9, zorder=8)
     ax.plot(*d["goal"], marker="*", color="#d62728", markersize=15, zorder=8)
-    fig.legend(handles=legend_handles(d), loc="center left", bbox_to_anchor=(0.75, 0.55),
+    right = 0.80 if d["seabed"] is not None else 0.75
+    fig.legend(handles=legend_handles(d), loc="center left", bbox_to_anchor=(right, 0.55),
                fontsize=9, frameon=False)
 
 
