@@ -110,11 +110,8 @@ fs::path write_nc(const std::string& name, const Dem& d, const std::string& var 
   for (std::size_t k = 0; k < d.z.size(); ++k)
     cdl += (k ? ", " : "") + (std::isnan(d.z[k]) ? std::string("_") : num(d.z[k]));
   cdl += " ;\n}\n";
-  const fs::path c = dir() / (name + ".cdl");
-  const fs::path n = dir() / (name + ".nc");
-  write_text(c, cdl);
-  const std::string cmd = "ncgen -o " + quote(n.string()) + " " + quote(c.string());
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const fs::path n = ncgen(dir(), name, cdl);
+  EXPECT_FALSE(n.empty()) << "ncgen failed on " << name << ".cdl";
   return n;
 }
 

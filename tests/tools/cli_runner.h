@@ -36,6 +36,17 @@ inline std::string quote(const std::string& s) {
   return q + "'";
 }
 
+/// Writes DIR/NAME.cdl and turns it into DIR/NAME.nc with ncgen (netcdf-bin);
+/// the .nc path, or an empty path if ncgen failed.
+inline std::filesystem::path ncgen(const std::filesystem::path& dir, const std::string& name,
+                                   const std::string& cdl) {
+  const std::filesystem::path c = dir / (name + ".cdl");
+  const std::filesystem::path n = dir / (name + ".nc");
+  write_text(c, cdl);
+  const std::string cmd = "ncgen -o " + quote(n.string()) + " " + quote(c.string());
+  return std::system(cmd.c_str()) == 0 ? n : std::filesystem::path();
+}
+
 /// A fresh scratch directory per test binary run, removed when the program
 /// ends (kept with AUVPLAN_KEEP_SCRATCH=1 set, to look at a failure).
 struct ScratchDir {

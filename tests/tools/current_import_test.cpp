@@ -45,11 +45,8 @@ fs::path dir() {
 
 // Writes NAME.cdl and runs ncgen; returns the .nc path.
 fs::path make_nc(const std::string& name, const std::string& cdl) {
-  const fs::path c = dir() / (name + ".cdl");
-  const fs::path n = dir() / (name + ".nc");
-  write_text(c, cdl);
-  const std::string cmd = "ncgen -o " + quote(n.string()) + " " + quote(c.string());
-  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const fs::path n = ncgen(dir(), name, cdl);
+  EXPECT_FALSE(n.empty()) << "ncgen failed on " << name << ".cdl";
   return n;
 }
 

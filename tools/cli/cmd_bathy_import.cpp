@@ -138,13 +138,10 @@ void extent(const std::vector<double>& c, double& lo, double& hi) {
 }
 
 nlohmann::ordered_json import(const Options& o) {
-  Scenario s;
-  try {
-    s = load_scenario(o.grid);
-  } catch (const ScenarioError& e) {
-    throw ImportError(e.what());
-  }
-  const GeoRef geo = import_georef(s, o.have_origin, o.lat0, o.lon0, o.cell);
+  // The georeference: the scenario's geo:, or --origin/--cell-size (which
+  // must then agree with it).
+  GeoRef geo;
+  const Scenario s = import_grid(o, geo);
   const GeoFrame frame(geo);
   const std::int32_t layers = s.dim == 3 ? s.dims.depth : 1;
   std::vector<double> layer_depth(static_cast<std::size_t>(layers), 0.0);
@@ -277,21 +274,19 @@ nlohmann::ordered_json import(const Options& o) {
       dropped += missing;
       const std::size_t col =
           static_cast<std::size_t>(x) + static_cast<std::size_t>(w) * static_cast<std::size_t>(y);
-      std::int32_t from = layers;
+      std::int32_t from = 0;  // land and (by default) no data: the whole column
       if (std::isinf(top)) {
         ++unknown;
-        from = o.nodata_blocked ? 0 : layers;
+        if (!o.nodata_blocked) from = layers;
       } else {
         if (missing > 0) ++partial;
         const double seabed = -top;
         g.seabed[col] = static_cast<float>(seabed);
         if (top >= 0.0) {
           ++land;
-          from = 0;
         } else {
           shallowest = std::min(shallowest, seabed);
           deepest = std::max(deepest, seabed);
-          from = 0;
           while (from < layers &&
                  !(layer_depth[static_cast<std::size_t>(from)] + o.clearance > seabed))
             ++from;

@@ -75,15 +75,10 @@ struct Options : ImportArgs {  // `in` is the NetCDF file
 };
 
 nlohmann::ordered_json import(const Options& o) {
-  Scenario s;
-  try {
-    s = load_scenario(o.grid);
-  } catch (const ScenarioError& e) {
-    throw ImportError(e.what());
-  }
   // The georeference: the scenario's geo:, or --origin/--cell-size (which
   // must then agree with it).
-  const GeoRef geo = import_georef(s, o.have_origin, o.lat0, o.lon0, o.cell);
+  GeoRef geo;
+  const Scenario s = import_grid(o, geo);
   const GeoFrame frame(geo);
   const bool geo_layers = s.dim == 3 && s.has_geo;  // layer depths from geo:
   NcFile nc(o.in);

@@ -66,9 +66,11 @@ ElevationRaster read_netcdf_elevation(const std::string& path, const std::string
     } else if (d.axis == Axis::kY && yi < 0) {
       yi = static_cast<int>(i);
     } else if (d.len != 1) {
-      nc.fail(name + ": dimension '" + d.name + "' (" + axis_name(d.axis) +
-              ") is not a single longitude or latitude axis (need " + name +
-              "(lat, lon); projected NetCDF grids: convert to GeoTIFF)");
+      std::string why = name;
+      why += ": dimension '" + d.name + "' (" + axis_name(d.axis) + ")";
+      why += " is not a single longitude or latitude axis (need " + name;
+      why += "(lat, lon); projected NetCDF grids: convert to GeoTIFF)";
+      nc.fail(why);
     }
   }
   if (xi < 0 || yi < 0) nc.fail(name + ": has no longitude and latitude dimensions");
@@ -143,12 +145,18 @@ ElevationRaster read_geotiff_elevation(const std::string& path) {
     void* h = dlopen(w.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (h == nullptr) {
       const char* why = dlerror();
-      throw ImportError(path + ": GeoTIFF: cannot load the GDAL module " + w + " (" +
-                        (why != nullptr ? why : "dlopen failed") + ")");
+      std::string msg = path;
+      msg += ": GeoTIFF: cannot load the GDAL module " + w;
+      msg += std::string(" (") + (why != nullptr ? why : "dlopen failed") + ")";
+      throw ImportError(msg);
     }
     const auto entry = reinterpret_cast<Entry>(dlsym(h, kGeotiffEntry));
-    if (entry == nullptr)
-      throw ImportError(path + ": GeoTIFF: " + w + " has no entry " + kGeotiffEntry);
+    if (entry == nullptr) {
+      std::string msg = path;
+      msg += ": GeoTIFF: " + w;
+      msg += " has no entry auvplan_read_geotiff";
+      throw ImportError(msg);
+    }
     ElevationRaster r;
     std::string error;
     if (!entry(&path, &r, &error)) throw ImportError(error);

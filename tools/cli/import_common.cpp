@@ -229,6 +229,17 @@ GeoRef import_georef(const Scenario& s, bool have_origin, double lat0, double lo
   return geo;
 }
 
+Scenario import_grid(const ImportArgs& a, GeoRef& geo) {
+  Scenario s;
+  try {
+    s = load_scenario(a.grid);
+  } catch (const ScenarioError& e) {
+    throw ImportError(e.what());
+  }
+  geo = import_georef(s, a.have_origin, a.lat0, a.lon0, a.cell);
+  return s;
+}
+
 ImportResult run_import_isolated(const std::string& input, const std::string& parser,
                                  ParseLimits lim, const std::function<std::string()>& work) {
   // The memory limit the child will run under (lim's, or a lower one this

@@ -57,6 +57,13 @@ bool bracket(const std::vector<double>& c, double t, Bracket& b, double edge_sla
 GeoRef import_georef(const Scenario& s, bool have_origin, double lat0, double lon0,
                      double cell_size);
 
+struct ImportArgs;
+
+/// The grid scenario of an import (`--grid`) with its georeference
+/// (import_georef over the --origin / --cell-size in `a`). Throws
+/// ImportError with the scenario's "FILE: FIELD: REASON". O(scenario).
+Scenario import_grid(const ImportArgs& a, GeoRef& geo);
+
 /// Limits of the parsing process.
 struct ParseLimits {
   unsigned long max_memory_mb = 1024;
@@ -103,12 +110,12 @@ struct ImportArgs {
 using ImportOption = std::function<int(const std::string& name, const std::string& value)>;
 
 /// Parses `args` after "import" for `command` (e.g. "auvplan bathy
-/// import"): the common options into `a`, the names in `own` (each takes a
+/// import"): the common options into `o`, the names in `own` (each takes a
 /// value) through `take`. Returns -1 to go on, or the exit code after
 /// printing the message (0 for --help, which prints `help`). O(args).
 int parse_import_args(const std::vector<std::string>& args, const std::string& command,
                       const char* help, const std::vector<std::string>& own,
-                      const ImportOption& take, ImportArgs& a);
+                      const ImportOption& take, ImportArgs& o);
 
 /// Prints a finished import: the error (and with --json its JSON) on
 /// failure, exit 3; else the JSON summary with --json or `line(summary)`,
