@@ -266,7 +266,7 @@ json run_case(const Case& c) {
   const Outcome o = run_cli(args);
   EXPECT_EQ(o.code, 0) << c.name << ": " << o.err;
   if (o.code != 0) return json();
-  const json j = json::parse(o.out);
+  json j = json::parse(o.out);
   BathyGrid g;
   std::string error;
   EXPECT_TRUE(read_bathy_file(out.string(), g, error)) << error;
