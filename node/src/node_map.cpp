@@ -37,9 +37,13 @@ enum CostTag : std::uint8_t {
   kTagWeights = 8,
   kTagSpeed = 9,
   kTagUniformCurrent = 10,
-  kTagCount = 11,
+  kTagDistance = 11,  ///< written only when not centre (older maps: centre)
+  kTagGeo = 12,       ///< written only when the scenario has a georeference
+  kTagCount = 13,
 };
 constexpr std::uint32_t kCostSectionBytes = 4 * 10 + 3 + 10 + 3 + (2 + 56) + 10 + (2 + 24);
+constexpr std::uint32_t kDistanceRecordBytes = 2 + 1;
+constexpr std::uint32_t kGeoRecordBytes = 2 + 24;
 
 struct CrcTable {
   std::uint32_t v[256];
@@ -120,8 +124,9 @@ const char* cost_field_name(const char* core_name) noexcept {
   return "cost";
 }
 
-bool read_cost_record(std::uint8_t tag, const std::uint8_t* v, std::uint8_t len, CostParams& p,
+bool read_cost_record(std::uint8_t tag, const std::uint8_t* v, std::uint8_t len, NodeMap& m,
                       NodeMapError& err, std::size_t at) noexcept {
+  CostParams& p = m.params;
   auto f64 = [&](double& out, const char* field) {
     if (len != 8) return fail(err, field, "record size is not 8", at);
     out = get_f64(v);
@@ -158,11 +163,37 @@ bool read_cost_record(std::uint8_t tag, const std::uint8_t* v, std::uint8_t len,
       }
       p.uniform_current = Vec3(get_f64(v), get_f64(v + 8), get_f64(v + 16));
       return true;
+    case kTagDistance:
+      if (len != 1) return fail(err, "cost.distance", "record size is not 1", at);
+      if (v[0] > static_cast<std::uint8_t>(DistanceMetric::kBoundary)) {
+        return fail(err, "cost.distance", "not 0 (centre) or 1 (boundary)", at);
+      }
+      p.distance = static_cast<DistanceMetric>(v[0]);
+      return true;
+    case kTagGeo: {
+      if (len != 24) return fail(err, "geo", "record size is not 24 (3 doubles)", at);
+      m.cell_size = get_f64(v);
+      m.depth_step = get_f64(v + 8);
+      m.z0_depth = get_f64(v + 16);
+      // the node's own check (NodeGeo) refuses the same at init(); here the
+      // map names the field
+      if (!(m.cell_size > 0.0 && m.cell_size < 1e9)) {
+        return fail(err, "geo.cell_size", "not a positive, finite number of metres", at);
+      }
+      if (!(m.depth_step > 0.0 && m.depth_step < 1e9)) {
+        return fail(err, "geo.depth_step", "not a positive, finite number of metres", at);
+      }
+      if (!(m.z0_depth > -1e9 && m.z0_depth < 1e9)) {
+        return fail(err, "geo.z0_depth", "not a finite number of metres", at);
+      }
+      m.has_geo = true;
+      return true;
+    }
     default: return fail(err, "cost", "unknown record tag (written by a newer auvplan?)", at);
   }
 }
 
-bool parse_cost(const std::uint8_t* d, std::uint32_t begin, std::uint32_t end, CostParams& p,
+bool parse_cost(const std::uint8_t* d, std::uint32_t begin, std::uint32_t end, NodeMap& m,
                 NodeMapError& err) noexcept {
   bool seen[kTagCount] = {};
   std::uint32_t pos = begin;
@@ -175,7 +206,7 @@ bool parse_cost(const std::uint8_t* d, std::uint32_t begin, std::uint32_t end, C
       if (seen[tag]) return fail(err, "cost", "record given twice", pos);
       seen[tag] = true;
     }
-    if (!read_cost_record(tag, d + pos + 2U, len, p, err, pos)) return false;
+    if (!read_cost_record(tag, d + pos + 2U, len, m, err, pos)) return false;
     pos += 2U + len;
   }
   return true;
@@ -310,6 +341,12 @@ bool encodable(const NodeMapInput& in, std::uint64_t& cells) noexcept {
   return (in.current != nullptr) == in.params.per_cell_current;
 }
 
+std::uint32_t cost_section_bytes(const NodeMapInput& in) noexcept {
+  return kCostSectionBytes +
+         (in.params.distance != DistanceMetric::kCentre ? kDistanceRecordBytes : 0U) +
+         (in.has_geo ? kGeoRecordBytes : 0U);
+}
+
 }  // namespace node_map_detail
 
 std::uint32_t node_map_crc32(const std::uint8_t* data, std::size_t size) noexcept {
@@ -407,7 +444,7 @@ bool parse_node_map(const std::uint8_t* data, std::size_t size, NodeMap& out,
     *seen = true;
     bool ok = true;
     if (id == nm::kCost) {
-      ok = nm::parse_cost(data, begin, end, out.params, err);
+      ok = nm::parse_cost(data, begin, end, out, err);
     } else if (id == nm::kObstacles) {
       ok = nm::parse_obstacles(data, begin, end, out, err);
     } else {
@@ -514,7 +551,7 @@ std::size_t node_map_bytes(const NodeMapInput& in) noexcept {
   const std::uint64_t obst = 1U + (runs < bitmap ? runs : bitmap);
   const std::uint64_t cur = in.current != nullptr ? nm::kSectionHeaderBytes + cells * 6U : 0U;
   const std::uint64_t total = kNodeMapHeaderBytes + nm::kSectionHeaderBytes +
-                              nm::kCostSectionBytes + nm::kSectionHeaderBytes + obst + cur +
+                              nm::cost_section_bytes(in) + nm::kSectionHeaderBytes + obst + cur +
                               nm::kCrcBytes;
   return total > 0xFFFFFFFFULL ? 0U : static_cast<std::size_t>(total);
 }
@@ -545,7 +582,7 @@ std::size_t write_node_map(const NodeMapInput& in, std::uint8_t* out,
   // COST
   const CostParams& q = in.params;
   nm::put_u32(p, nm::kCost);
-  nm::put_u32(p, nm::kCostSectionBytes);
+  nm::put_u32(p, nm::cost_section_bytes(in));
   auto f64 = [&p](std::uint8_t tag, double v) {
     *p++ = tag;
     *p++ = 8;
@@ -569,6 +606,18 @@ std::size_t write_node_map(const NodeMapInput& in, std::uint8_t* out,
   *p++ = nm::kTagUniformCurrent;
   *p++ = 24;
   for (int k = 0; k < 3; ++k) nm::put_f64(p, q.uniform_current[k]);
+  if (q.distance != DistanceMetric::kCentre) {
+    *p++ = nm::kTagDistance;
+    *p++ = 1;
+    *p++ = static_cast<std::uint8_t>(q.distance);
+  }
+  if (in.has_geo) {
+    *p++ = nm::kTagGeo;
+    *p++ = 24;
+    nm::put_f64(p, in.cell_size);
+    nm::put_f64(p, in.depth_step);
+    nm::put_f64(p, in.z0_depth);
+  }
   // OBST: the smaller of run lengths and bitmap
   std::uint64_t run_bytes = 0;
   nm::for_each_run(in, cells, [&run_bytes](std::uint32_t r) { run_bytes += nm::varint_bytes(r); });

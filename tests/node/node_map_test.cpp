@@ -172,6 +172,13 @@ TEST(NodeMap, RandomRoundTrips) {
     const int dim = t % 2 == 0 ? 2 : 3;
     const bool clumped = t % 3 != 0;
     Input r = random_input(rng, dim, clumped, (t % 7) / 7.0, t % 4 == 1);
+    if (t % 5 == 2) r.in.params.distance = auvplan::DistanceMetric::kBoundary;
+    if (t % 3 == 1) {  // a georeference for the local-metres messages
+      r.in.has_geo = true;
+      r.in.cell_size = 0.5 + t;
+      r.in.depth_step = 0.25 * (1 + t % 4);
+      r.in.z0_depth = 1.5 * (t % 5);
+    }
     const std::vector<std::uint8_t> bytes = encode(r.in);
     NodeMap m;
     NodeMapError err;
@@ -198,6 +205,13 @@ TEST(NodeMap, RandomRoundTrips) {
     EXPECT_EQ(a.speed, b.speed);
     EXPECT_EQ(a.per_cell_current, b.per_cell_current);
     EXPECT_EQ(a.uniform_current, b.uniform_current);
+    EXPECT_EQ(a.distance, b.distance);
+    EXPECT_EQ(m.has_geo, r.in.has_geo);
+    if (r.in.has_geo) {
+      EXPECT_EQ(m.cell_size, r.in.cell_size);
+      EXPECT_EQ(m.depth_step, r.in.depth_step);
+      EXPECT_EQ(m.z0_depth, r.in.z0_depth);
+    }
     std::uint32_t blocked = 0;
     for (const std::uint8_t c : r.blocked) blocked += c;
     EXPECT_EQ(m.blocked_cells, blocked);
@@ -399,6 +413,22 @@ TEST_F(NodeMapBad, CostRecords) {
   EXPECT_EQ(with_cost(f64(1, -1.0)), "cost.c");
   EXPECT_EQ(with_cost(f64(9, 0.0)), "cost.speed");
   EXPECT_EQ(with_cost(f64(4, __builtin_nan(""))), "cost.k");
+  EXPECT_EQ(with_cost({11, 1, 1}), "");               // boundary distance
+  EXPECT_EQ(with_cost({11, 1, 2}), "cost.distance");  // not an enum value
+  EXPECT_EQ(with_cost({11, 2, 0, 0}), "cost.distance");
+  auto geo = [&f64](double cell, double step, double z0) {
+    std::vector<std::uint8_t> r = {12, 24};
+    for (const double v : {cell, step, z0}) {
+      const std::vector<std::uint8_t> b = f64(0, v);
+      r.insert(r.end(), b.begin() + 2, b.end());
+    }
+    return r;
+  };
+  EXPECT_EQ(with_cost(geo(2.5, 1.0, 3.0)), "");
+  EXPECT_EQ(with_cost(geo(0.0, 1.0, 3.0)), "geo.cell_size");
+  EXPECT_EQ(with_cost(geo(2.5, -1.0, 3.0)), "geo.depth_step");
+  EXPECT_EQ(with_cost(geo(2.5, 1.0, __builtin_inf())), "geo.z0_depth");
+  EXPECT_EQ(with_cost({12, 8, 0, 0, 0, 0, 0, 0, 0, 0}), "geo");
 }
 
 TEST_F(NodeMapBad, Obstacles) {

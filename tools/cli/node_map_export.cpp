@@ -81,6 +81,10 @@ std::vector<std::uint8_t> node_map_bytes(const Scenario& s) {
   in.params.per_cell_current = s.current.per_cell();
   in.blocked = blocked.data();
   in.current = current.empty() ? nullptr : current.data();
+  in.has_geo = s.has_geo;
+  in.cell_size = s.geo.cell_size;
+  in.depth_step = s.geo.depth_step;
+  in.z0_depth = s.geo.z0_depth;
   std::vector<std::uint8_t> out(node::node_map_bytes(in));
   if (out.empty() || node::write_node_map(in, out.data(), out.size()) != out.size()) {
     throw ScenarioError(s.file, "dims", "not encodable as a node map");

@@ -216,6 +216,7 @@ struct Source {
   CostParams params{};
   Cell start{};
   Cell goal{};
+  node::NodeGeo geo{};  ///< for VehiclePositionLocal / GoalLocal
   const node::NodeMap* map = nullptr;
 #if AUVPLAN_NODE_SCENARIO
   const cli::Scenario* scenario = nullptr;
@@ -302,7 +303,7 @@ int run(const Source& s, Options o) {
   port_linux::MonotonicClock clock;
   port_linux::StderrLog log(o.verbose ? hal::LogLevel::kDebug : hal::LogLevel::kInfo);
   // The scenario's `geo:` block converts VehiclePositionLocal / GoalLocal.
-  o.node.geo = node::NodeGeo{s.has_geo, s.geo.cell_size, s.geo.depth_step, s.geo.z0_depth};
+  o.node.geo = s.geo;
   auto node = std::make_unique<Node>(bus, clock, log, *planner, o.node);
   std::vector<std::uint8_t> node_memory(Node::bytes_required(*planner));
   Arena node_arena(node_memory.data(), node_memory.size());
@@ -428,6 +429,7 @@ int main(int argc, char** argv) {
     src.params = map.params;
     src.start = map.start;
     src.goal = map.goal;
+    src.geo = node::NodeGeo{map.has_geo, map.cell_size, map.depth_step, map.z0_depth};
     src.map = &map;
   } else {
 #if AUVPLAN_NODE_SCENARIO
@@ -446,6 +448,8 @@ int main(int argc, char** argv) {
     src.params = scenario.params;
     src.start = scenario.start;
     src.goal = scenario.goal;
+    src.geo = node::NodeGeo{scenario.has_geo, scenario.geo.cell_size, scenario.geo.depth_step,
+                            scenario.geo.z0_depth};
     src.scenario = &scenario;
 #else
     std::fprintf(stderr,

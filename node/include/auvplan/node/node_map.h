@@ -54,6 +54,13 @@ struct NodeMap {
   /// Per cell (x + W (y + H z)) three int16 in mm/s (u, v, w; w = 0 in 2D),
   /// or nullptr for the uniform current of `params`.
   const std::uint8_t* current = nullptr;
+  /// The scenario's georeference as the node uses it (VehiclePositionLocal,
+  /// GoalLocal): metres per cell, per layer, depth of layer 0. has_geo
+  /// false when the map has none.
+  bool has_geo = false;
+  double cell_size = 0.0;
+  double depth_step = 0.0;
+  double z0_depth = 0.0;
   [[nodiscard]] std::uint32_t cells() const noexcept {
     return static_cast<std::uint32_t>(dims.width) * static_cast<std::uint32_t>(dims.height) *
            static_cast<std::uint32_t>(dims.depth);
@@ -134,6 +141,10 @@ struct NodeMapInput {
   CostParams params{};
   const std::uint8_t* blocked = nullptr;
   const std::int16_t* current = nullptr;
+  bool has_geo = false;  ///< then cell_size, depth_step, z0_depth are written
+  double cell_size = 0.0;
+  double depth_step = 0.0;
+  double z0_depth = 0.0;
 };
 
 /// Bytes write_node_map() needs for `in` (the smaller of bitmap and
