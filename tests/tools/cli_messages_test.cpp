@@ -50,7 +50,9 @@ TEST(CliMessages, PlotUnsupportedExtension) {
 TEST(CliMessages, PlotWhatIsMissing) {
   const Outcome no_out = run_cli({"plot", (kScenarios / "example_2d.yaml").string()});
   EXPECT_EQ(no_out.code, 1);
-  EXPECT_TRUE(has(no_out.err, "auvplan plot: need -o OUT.png or -o OUT.svg\n")) << no_out.err;
+  EXPECT_TRUE(has(no_out.err,
+                  "auvplan plot: need -o OUT.png, -o OUT.svg, --animate OUT.gif or --frames DIR\n"))
+      << no_out.err;
   const Outcome no_scenario = run_cli({"plot", "-o", "x.png"});
   EXPECT_EQ(no_scenario.code, 1);
   EXPECT_TRUE(has(no_scenario.err, "auvplan plot: need SCENARIO\n")) << no_scenario.err;

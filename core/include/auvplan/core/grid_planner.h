@@ -65,9 +65,12 @@ struct PlannerConfig {
   /// (SearchStats::raise_units since the search was last consistent: work
   /// a fresh search never does) exceeds this many times the search work of
   /// the last fresh plan (Stats::fresh_plan_work), at least one unit. 0
-  /// never restarts. Paths and costs do not depend on it. init() refuses a
-  /// negative or non-finite value with kInvalidArgument.
-  double replan_restart_ratio = 1.0;
+  /// (the default) never restarts: 1 halves the worst replan measured (the
+  /// Moving AI maze, 2.84 -> 1.71 fresh plans) but made some small replans
+  /// costlier (docs/performance.md), so it is the user's choice. Paths and
+  /// costs do not depend on it. init() refuses a negative or non-finite
+  /// value with kInvalidArgument.
+  double replan_restart_ratio = 0.0;
 };
 
 /// How GridPlanner::sizing() picks the queue and path capacities.
@@ -843,7 +846,7 @@ class GridPlanner {
   bool consistent_once_ = false;  ///< the search has been consistent since it
   bool failed_ = false;           ///< a fresh plan did not fit; waits for a change
   // repair restarts
-  double restart_ratio_ = 1.0;      ///< PlannerConfig::replan_restart_ratio
+  double restart_ratio_ = 0.0;      ///< PlannerConfig::replan_restart_ratio
   std::uint64_t restart_work_ = 0;  ///< search ticks since the last restart
   bool fresh_measured_ = false;     ///< fresh_plan_work taken since it
   // path extraction
