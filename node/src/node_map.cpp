@@ -281,7 +281,7 @@ void put_u16(std::uint8_t*& p, std::uint16_t v) noexcept {
   *p++ = static_cast<std::uint8_t>(v >> 8U);
 }
 void put_u32(std::uint8_t*& p, std::uint32_t v) noexcept {
-  for (int k = 0; k < 4; ++k) *p++ = static_cast<std::uint8_t>((v >> (8U * k)) & 0xFFU);
+  for (unsigned k = 0; k < 4U; ++k) *p++ = static_cast<std::uint8_t>((v >> (8U * k)) & 0xFFU);
 }
 void put_i32(std::uint8_t*& p, std::int32_t v) noexcept {
   std::uint32_t u = 0;
@@ -291,7 +291,7 @@ void put_i32(std::uint8_t*& p, std::int32_t v) noexcept {
 void put_f64(std::uint8_t*& p, double v) noexcept {
   std::uint64_t u = 0;
   std::memcpy(&u, &v, sizeof u);
-  for (int k = 0; k < 8; ++k) *p++ = static_cast<std::uint8_t>((u >> (8U * k)) & 0xFFU);
+  for (unsigned k = 0; k < 8U; ++k) *p++ = static_cast<std::uint8_t>((u >> (8U * k)) & 0xFFU);
 }
 std::uint32_t varint_bytes(std::uint32_t v) noexcept {
   std::uint32_t n = 1;
@@ -394,7 +394,7 @@ bool parse_node_map(const std::uint8_t* data, std::size_t size, NodeMap& out,
   const std::uint32_t side[3] = {nm::get_u32(data + 16), nm::get_u32(data + 20),
                                  nm::get_u32(data + 24)};
   static constexpr const char* kSide[3] = {"header.width", "header.height", "header.depth"};
-  for (int k = 0; k < 3; ++k) {
+  for (unsigned k = 0; k < 3U; ++k) {
     if (side[k] < 1U || side[k] > kNodeMapMaxSide) {
       return nm::fail(err, kSide[k], "not in 1..65535", 16U + 4U * k);
     }
@@ -407,7 +407,7 @@ bool parse_node_map(const std::uint8_t* data, std::size_t size, NodeMap& out,
                   static_cast<std::int32_t>(side[2])};
   Cell* const ends[2] = {&out.start, &out.goal};
   static constexpr const char* kEnd[2] = {"header.start", "header.goal"};
-  for (int e = 0; e < 2; ++e) {
+  for (unsigned e = 0; e < 2U; ++e) {
     const std::size_t at = 28U + 12U * e;
     *ends[e] = Cell{nm::get_i32(data + at), nm::get_i32(data + at + 4), nm::get_i32(data + at + 8)};
     const Cell& c = *ends[e];

@@ -47,8 +47,11 @@ t_build=$((SECONDS - t0))
 
 find "$dir" -name '*.gcda' -delete
 rc=0
+# node_plan_once.* run the auvplan-node program (tools/node), which this
+# build does not make: the modules measured here are the libraries.
 for s in "${suites[@]}"; do
-  ctest --test-dir "$dir/$s" -j "$jobs" --timeout 600 -LE heavy --output-on-failure \
+  ctest --test-dir "$dir/$s" -j "$jobs" --timeout 600 -LE heavy -E '^node_(aarch64_)?plan_once[.]' \
+    --output-on-failure \
     >"$dir/coverage-ctest.log" 2>&1 || { tail -n 40 "$dir/coverage-ctest.log"; echo "$0: tests of $s failed"; rc=1; }
   grep -E 'tests passed' "$dir/coverage-ctest.log" | sed "s|^|  $s: |"
 done
