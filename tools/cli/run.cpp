@@ -87,7 +87,6 @@ class Runner {
     move_ = 0;
     if (timeline_ != nullptr) {
       *timeline_ = Timeline{};
-      told_.assign(cells, 0);
       if (sensing_) timeline_->seen_at.assign(cells, -1);
     }
 
@@ -118,7 +117,6 @@ class Runner {
         pending[s_.events[i].after_moves].push_back(i);
       }
     }
-    if (tell_static) known_ = truth_;
     for (Planner* p : {planner_, baseline_}) {
       if (p == nullptr) continue;
       if (!core_ok(r, p->set_goal(s_.goal), "goal")) return true;
@@ -305,23 +303,20 @@ class Runner {
     for (Planner* p : {planner_, baseline_}) {
       if (p != nullptr && !core_ok(r, p->set_box(b.lo, b.hi, blocked), b.field)) return false;
     }
-    if (timeline_ != nullptr) {
-      for (std::int32_t z = b.lo.z; z <= b.hi.z; ++z) {
-        for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y) {
-          for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x) told(Cell{x, y, z}, blocked);
+    // known_ follows what the planners were told (the timeline lists each change)
+    const auto v = static_cast<std::uint8_t>(blocked ? 1U : 0U);
+    for (std::int32_t z = b.lo.z; z <= b.hi.z; ++z) {
+      for (std::int32_t y = b.lo.y; y <= b.hi.y; ++y) {
+        for (std::int32_t x = b.lo.x; x <= b.hi.x; ++x) {
+          const std::size_t i = local(Cell{x, y, z});
+          if (known_[i] == v) continue;
+          known_[i] = v;
+          if (timeline_ != nullptr)
+            timeline_->known.push_back({move_, static_cast<std::uint32_t>(i), blocked});
         }
       }
     }
     return true;
-  }
-
-  // Timeline: the planner was told cell c's state.
-  void told(const Cell& c, bool blocked) {
-    const std::size_t i = local(c);
-    const auto v = static_cast<std::uint8_t>(blocked ? 1U : 0U);
-    if (told_[i] == v) return;
-    told_[i] = v;
-    timeline_->known.push_back({move_, static_cast<std::uint32_t>(i), blocked});
   }
 
   // The vehicle at `v` (arrived with move `heading`) looks around: every
@@ -346,7 +341,10 @@ class Runner {
           ++learned;
         });
     if (timeline_ != nullptr) {
-      for (const Cell& q : changes_) told(q, truth_[local(q)] != 0U);
+      for (const Cell& q : changes_) {
+        const auto i = static_cast<std::uint32_t>(local(q));
+        timeline_->known.push_back({move_, i, truth_[i] != 0U});
+      }
       std::vector<std::int32_t>& seen = timeline_->seen_at;
       sonar_scan(
           planner_->grid().dims(), kDim, s_.sensor, v, dir,
@@ -542,9 +540,8 @@ class Runner {
 
   const Scenario& s_;
   const bool sensing_;
-  Timeline* timeline_;              ///< recorded when not null
-  std::int64_t move_ = 0;           ///< moves made so far
-  std::vector<std::uint8_t> told_;  ///< timeline: what the planner was told
+  Timeline* timeline_;     ///< recorded when not null
+  std::int64_t move_ = 0;  ///< moves made so far
 
   std::vector<std::uint8_t> memory_[2];
   std::unique_ptr<Planner> planners_[2];

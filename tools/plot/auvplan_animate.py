@@ -114,12 +114,10 @@ def main(argv):
     except (OSError, ValueError, KeyError) as e:
         print(f"auvplan_animate.py: cannot read {a.input}: {e}", file=sys.stderr)
         return 1
-    for out in [a.gif] if a.gif else []:
-        out_dir = os.path.dirname(out) or "."
-        if not os.path.isdir(out_dir):
-            print(f"auvplan_animate.py: {out}: directory {out_dir} does not exist",
-                  file=sys.stderr)
-            return 1
+    if a.gif and not os.path.isdir(os.path.dirname(a.gif) or "."):
+        print(f"auvplan_animate.py: {a.gif}: directory {os.path.dirname(a.gif)} does not exist",
+              file=sys.stderr)
+        return 1
     if a.frames:
         try:
             os.makedirs(a.frames, exist_ok=True)
