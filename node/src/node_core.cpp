@@ -302,6 +302,7 @@ void NodeCore::tick() noexcept {
   receive_frames(now);
   apply_slots(now);
   apply_obstacles();
+  continue_prune();
   run_planner();
   const std::uint64_t later = now_ns();
   update_state(later);
@@ -873,7 +874,8 @@ void NodeCore::run_planner() noexcept {
 
 // A new path is published unless it is the tail of the published one (the
 // vehicle moved along the plan); replan and goal changes always publish.
-// O(path size), bounded by the path capacity.
+// O(path size) for the tail check and the copy (bounded by the path
+// capacity), plus in waypoint mode the budgeted first slice of the pruning.
 void NodeCore::consider_publishing() noexcept {
   const std::uint32_t n = ops_.path_size(ops_.ctx);
   if (n > storage_.path_capacity) {
@@ -896,57 +898,90 @@ void NodeCore::consider_publishing() noexcept {
   if (!force_publish_ && n != 0U && still_on_waypoints(n)) return;
   force_publish_ = false;
   if (pub_active_) ++stats_.plans_preempted;
+  pub_active_ = false;
   for (std::uint32_t k = 0; k < n; ++k) {
     const Cell c = ops_.path_cell(ops_.ctx, k);
     path[k] = CanCell{static_cast<std::uint16_t>(c.x), static_cast<std::uint16_t>(c.y),
                       static_cast<std::uint16_t>(c.z)};
   }
   pub_size_ = n;
-  wp_mode_ = config_.publish_waypoints && n != 0U && prune_waypoints();
   pub_cost_ = ops_.start_cost(ops_.ctx);
+  wp_mode_ = false;
+  prune_ = Prune{};
+  if (config_.publish_waypoints && n != 0U && storage_.waypoints != nullptr &&
+      storage_.waypoint_capacity != 0U && ops_.segment_clear != nullptr) {
+    prune_.active = true;
+    prune_.j = 2;
+    prune_.best = 1;
+    prune_.count = 1;
+    storage_.waypoints[0] = 0;
+    if (!run_prune()) return;  // out of budget: continue_prune() in the next ticks
+  }
+  announce_plan();
+}
+
+// The copied path becomes the published plan: a new PlanId, frames from
+// the header on.
+void NodeCore::announce_plan() noexcept {
   plan_id_ = static_cast<std::uint16_t>(plan_id_ == 0xFFFFU ? 1U : plan_id_ + 1U);
   ++stats_.plans_published;
   restart_publication();
-  log_line(
-      hal::LogLevel::kInfo,
-      LogLine().str("node: plan ").num(plan_id_).str(", ").num(n).str(" cells, to ").cell(goal_));
+  log_line(hal::LogLevel::kInfo, LogLine()
+                                     .str("node: plan ")
+                                     .num(plan_id_)
+                                     .str(", ")
+                                     .num(pub_size_)
+                                     .str(" cells, to ")
+                                     .cell(goal_));
+}
+
+// A pruning left unfinished by an earlier tick runs first, before the
+// planner, on this tick's budget.
+void NodeCore::continue_prune() noexcept {
+  if (prune_.active && run_prune()) announce_plan();
 }
 
 // Greedy line-of-sight pruning of path[0..pub_size_) into the waypoint
 // indices: from each kept waypoint a, the furthest j <= a + waypoint_span
-// with segment_clear(a, j) before the first j that fails. false (publish
-// cells) when the waypoints do not fit. Work, charged to the budget: the
-// cells of the segments tested, O(pub_size_ * waypoint_span^2) at worst.
-bool NodeCore::prune_waypoints() noexcept {
+// with segment_clear(a, j) before the first j that fails. wp_mode_ false
+// (publish cells) when the waypoints do not fit. Sliced: a segment test
+// costs its cells (j - a units) and starts only when the budget covers it,
+// except the tick's first test beyond the budget (progress, <= span units);
+// false when the budget ran out first. The whole pruning costs
+// O(pub_size_ * waypoint_span^2) units at worst.
+bool NodeCore::run_prune() noexcept {
   const std::uint32_t n = pub_size_;
   const std::uint32_t span = config_.waypoint_span < 2U ? 2U : config_.waypoint_span;
-  if (storage_.waypoints == nullptr || storage_.waypoint_capacity == 0U ||
-      ops_.segment_clear == nullptr)
-    return false;
   const CanCell* path = storage_.path;
   auto cell = [path](std::uint32_t k) { return Cell{path[k].x, path[k].y, path[k].z}; };
-  std::uint64_t work = 0;
-  std::uint32_t count = 0;
-  std::uint32_t a = 0;
-  storage_.waypoints[count++] = 0;
-  while (a + 1U < n) {
-    std::uint32_t best = a + 1U;
-    const std::uint32_t last = n - 1U < a + span ? n - 1U : a + span;
-    for (std::uint32_t j = a + 2U; j <= last; ++j) {
-      work += j - a;
-      if (!ops_.segment_clear(ops_.ctx, cell(a), cell(j))) break;
-      best = j;
-    }
-    if (count == storage_.waypoint_capacity) {
-      ++stats_.waypoint_overflows;
+  Prune& p = prune_;
+  while (p.a + 1U < n) {
+    const std::uint32_t last = n - 1U < p.a + span ? n - 1U : p.a + span;
+    if (p.j <= last) {
+      const std::uint32_t work = p.j - p.a;
+      if (budget_ < work) {
+        if (prune_forced_tick_ == stats_.ticks) return false;
+        prune_forced_tick_ = stats_.ticks;
+      }
       (void)charge(work);
-      return false;
+      if (ops_.segment_clear(ops_.ctx, cell(p.a), cell(p.j))) {
+        p.best = p.j++;
+        continue;
+      }
     }
-    storage_.waypoints[count++] = static_cast<std::uint16_t>(best);
-    a = best;
+    if (p.count == storage_.waypoint_capacity) {
+      ++stats_.waypoint_overflows;
+      p.active = false;
+      return true;  // cells
+    }
+    storage_.waypoints[p.count++] = static_cast<std::uint16_t>(p.best);
+    p.a = p.best;
+    p.j = p.a + 2U;
+    p.best = p.a + 1U;
   }
-  wp_count_ = count;
-  (void)charge(work);
+  wp_count_ = p.count;
+  wp_mode_ = true;
+  p.active = false;
   return true;
 }
 
@@ -1006,7 +1041,7 @@ bool NodeCore::still_on_waypoints(std::uint32_t n) noexcept {
 }
 
 void NodeCore::restart_publication() noexcept {
-  pub_active_ = pub_size_ != 0U;
+  pub_active_ = pub_size_ != 0U && !prune_.active;
   pub_next_ = -1;  // header first
 }
 
@@ -1017,7 +1052,7 @@ void NodeCore::update_state(std::uint64_t now) noexcept {
       s = PlannerState::kInputStale;
     } else if (too_long_) {
       s = PlannerState::kCapacityExceeded;
-    } else if (!has_position_ || needs_step_ || job_.active) {
+    } else if (!has_position_ || needs_step_ || job_.active || prune_.active) {
       s = PlannerState::kPlanning;
     } else {
       switch (last_step_) {

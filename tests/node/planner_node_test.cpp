@@ -1012,6 +1012,69 @@ TEST(PlannerNodeWaypoints, OpenWaterFewWaypoints) {
   EXPECT_GE(plans.back().count, 2U);
 }
 
+// The waypoint pruning of a long path is sliced under the tick's budget: a
+// serpentine of 1-cell corridors in a walled 64 x 64 corner of a 320 x 256
+// map (the planner's default path capacity, cells / 32, holds its ~2080
+// cells; ~18 000 units of segment tests) with a budget of 20
+// expansion-equivalents (160 units) per tick. No tick charges more than its
+// budget plus one segment test, nothing is published before the pruning
+// ends, and the waypoints are those of a node whose budget prunes the path
+// in one tick.
+TEST(PlannerNodeWaypoints, LongPathPruningSlicedUnderTheBudget) {
+  constexpr std::int32_t kW = 64;  // the serpentine's side
+  std::vector<std::pair<Cell, Cell>> walls = {{Cell{kW, 0, 0}, Cell{kW, kW, 0}},
+                                              {Cell{0, kW, 0}, Cell{kW, kW, 0}}};
+  for (std::int32_t y = 2; y < kW - 1; y += 2) {  // gap at the right, then at the left
+    const bool gap_right = (y / 2) % 2 == 1;
+    walls.push_back({Cell{gap_right ? 0 : 1, y, 0}, Cell{gap_right ? kW - 2 : kW - 1, y, 0}});
+  }
+  const Dims dims{320, 256, 1};
+  const Cell start{0, 0, 0};
+  const Cell goal{kW - 1, kW - 1, 0};
+  NodeConfig small;
+  small.publish_waypoints = true;
+  small.max_expansions_per_tick = 20;
+  NodeConfig big = small;
+  big.max_expansions_per_tick = 100000;
+  Rig<Planner2> s(dims, small, CostParams{}, walls);
+  Rig<Planner2> b(dims, big, CostParams{}, walls);
+  b.goal(goal);
+  b.position(start);
+  b.settle(100);
+  ASSERT_EQ(b.node->state(), PlannerState::kPathValid);
+  ASSERT_GT(b.node->published_size(), 1900U);
+  const std::vector<Plan> bplans = plans_sent(b.bus);
+  ASSERT_EQ(bplans.size(), 1U);
+
+  s.goal(goal);
+  s.position(start);
+  const std::uint64_t budget = 20U * s.node->costs().per_expansion;
+  const std::uint64_t span = NodeConfig{}.waypoint_span;
+  std::uint64_t charged = 0;
+  int pruning_ticks = 0;
+  for (int i = 0; i < 20000 && s.node->state() != PlannerState::kPathValid; ++i) {
+    const std::uint32_t published = s.node->stats().plans_published;
+    if (i % 10 == 9) s.position(start);  // not stale
+    s.tick();
+    const std::uint64_t c = s.node->stats().work_units - charged;
+    charged = s.node->stats().work_units;
+    ASSERT_LE(c, budget + span) << "tick " << i;
+    if (s.planner.path_size() > 1900U && s.node->stats().plans_published == published) {
+      ++pruning_ticks;  // the planner has its path, the pruning is not done
+      EXPECT_EQ(s.node->state(), PlannerState::kPlanning);
+      EXPECT_FALSE(s.node->publishing());
+    }
+  }
+  ASSERT_EQ(s.node->state(), PlannerState::kPathValid);
+  EXPECT_GT(pruning_ticks, 50);
+  s.settle(2000);
+  const std::vector<Plan> splans = plans_sent(s.bus);
+  ASSERT_EQ(splans.size(), 1U);
+  ASSERT_TRUE(splans[0].complete());
+  EXPECT_EQ(splans[0].cells, bplans[0].cells);
+  EXPECT_EQ(splans[0].id, 1U);
+}
+
 // ---- Every planner the node library ships (node/src/planner_node.cpp), in
 // cells and in waypoint mode, with a heading and a uniform current: the
 // plan is valid on the planner's grid, the waypoints are a subsequence of

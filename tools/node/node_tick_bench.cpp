@@ -243,20 +243,22 @@ enum class Scenario {
   kIsolated,
   kBoxFlood,
   kGoalEveryTick,
+  kGoalWaypoints,
   kCurrentSame,
   kCurrentChanging,
   kClear,
   kFullRx
 };
 constexpr Scenario kScenarios[] = {Scenario::kIsolated,        Scenario::kBoxFlood,
-                                   Scenario::kGoalEveryTick,   Scenario::kCurrentSame,
-                                   Scenario::kCurrentChanging, Scenario::kClear,
-                                   Scenario::kFullRx};
+                                   Scenario::kGoalEveryTick,   Scenario::kGoalWaypoints,
+                                   Scenario::kCurrentSame,     Scenario::kCurrentChanging,
+                                   Scenario::kClear,           Scenario::kFullRx};
 const char* scenario_name(Scenario s) {
   switch (s) {
     case Scenario::kIsolated: return "isolated cell free/block";
     case Scenario::kBoxFlood: return "4x4x4 box flood";
     case Scenario::kGoalEveryTick: return "goal every tick";
+    case Scenario::kGoalWaypoints: return "goal every tick, waypoints";
     case Scenario::kCurrentSame: return "current flood, unchanged";
     case Scenario::kCurrentChanging: return "current flood, changing";
     case Scenario::kClear: return "clear commands";
@@ -297,7 +299,9 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
   std::printf("  %-28s %10s %10s %10s %12s %10s\n", "scenario", "p50 us", "p99 us", "max us",
               "max call us", "own us");
   for (Scenario sc : kScenarios) {
-    AdvRig<P> r(dims, cp, opt.node);
+    NodeConfig nc = opt.node;
+    nc.publish_waypoints = sc == Scenario::kGoalWaypoints;  // pruning each new plan
+    AdvRig<P> r(dims, cp, nc);
     r.goal(r.goal_a);
     if (r.settle(100000, false, u0, v0) < 0) {
       std::printf("  %-28s no plan\n", scenario_name(sc));
@@ -323,7 +327,8 @@ void run_mode(const char* mode, const Dims& dims, CostParams cp, const AdvOption
         case Scenario::kBoxFlood:
           while (r.bus.pending() < rx) r.box(r.random_cell(rng, 4), 4, rng.below(2) == 0);
           break;
-        case Scenario::kGoalEveryTick: r.goal(t % 2 == 0 ? r.goal_b : r.goal_a); break;
+        case Scenario::kGoalEveryTick:
+        case Scenario::kGoalWaypoints: r.goal(t % 2 == 0 ? r.goal_b : r.goal_a); break;
         case Scenario::kCurrentSame:
           while (r.bus.pending() < rx) r.uniform(u0, v0);
           break;

@@ -298,8 +298,10 @@ class NodeCore {
   std::uint64_t timed_call_end(std::uint64_t t0) noexcept;
   void run_planner() noexcept;
   void consider_publishing() noexcept;
+  void announce_plan() noexcept;
   void restart_publication() noexcept;
-  bool prune_waypoints() noexcept;
+  bool run_prune() noexcept;
+  void continue_prune() noexcept;
   bool still_on_waypoints(std::uint32_t n) noexcept;
   void update_state(std::uint64_t now) noexcept;
   void transmit(std::uint64_t now) noexcept;
@@ -388,6 +390,18 @@ class NodeCore {
   std::int32_t pub_next_ = -1;
   bool wp_mode_ = false;  ///< the published plan is waypoints
   std::uint32_t wp_count_ = 0;
+  /// Waypoint pruning of the copied path, resumable across ticks: segment
+  /// a -> j is tested next, best is the furthest clear j so far, count
+  /// waypoints are kept. The plan is announced when it ends.
+  struct Prune {
+    bool active = false;
+    std::uint32_t a = 0;
+    std::uint32_t j = 0;
+    std::uint32_t best = 0;
+    std::uint32_t count = 0;
+  };
+  Prune prune_;
+  std::uint64_t prune_forced_tick_ = 0;  ///< the tick that spent its one over-budget test
 };
 
 }  // namespace auvplan::node
