@@ -249,10 +249,10 @@ enum class Scenario {
   kClear,
   kFullRx
 };
-constexpr Scenario kScenarios[] = {Scenario::kIsolated,        Scenario::kBoxFlood,
-                                   Scenario::kGoalEveryTick,   Scenario::kGoalWaypoints,
-                                   Scenario::kCurrentSame,     Scenario::kCurrentChanging,
-                                   Scenario::kClear,           Scenario::kFullRx};
+constexpr Scenario kScenarios[] = {Scenario::kIsolated,      Scenario::kBoxFlood,
+                                   Scenario::kGoalEveryTick, Scenario::kGoalWaypoints,
+                                   Scenario::kCurrentSame,   Scenario::kCurrentChanging,
+                                   Scenario::kClear,         Scenario::kFullRx};
 const char* scenario_name(Scenario s) {
   switch (s) {
     case Scenario::kIsolated: return "isolated cell free/block";
