@@ -12,7 +12,7 @@
 #   AUVPLAN_VCAN_KERNEL_DEB  use this linux-image .deb instead of apt-get download
 #   AUVPLAN_VCAN_TIMEOUT     seconds before QEMU is killed (default 300)
 #   AUVPLAN_VCAN_ACCEL       QEMU -accel value(s), e.g. "tcg" (default: kvm if
-#                            usable, else tcg)
+#                            /dev/kvm is usable and the CPU has vmx/svm, else tcg)
 #   AUVPLAN_VCAN_CONSOLE_COPY  copy the console log to this file at the end
 #                            (removed at the start), for tests that read a
 #                            part of a VM run's output (vcan_node_restart)
@@ -175,7 +175,12 @@ trap 'rm -f "$job"' EXIT
 accel="${AUVPLAN_VCAN_ACCEL:-}"
 if [ -z "$accel" ]; then
   accel=tcg
-  [ -r /dev/kvm ] && [ -w /dev/kvm ] && accel=kvm
+  # KVM only where the CPU offers it: some machines of this kind have a
+  # /dev/kvm that opens but whose guests hang after the BIOS (no vmx/svm in
+  # /proc/cpuinfo); a hung boot costs the whole timeout.
+  if [ -r /dev/kvm ] && [ -w /dev/kvm ] && grep -qwE 'vmx|svm' /proc/cpuinfo; then
+    accel=kvm
+  fi
 fi
 accel_args=()
 IFS=: read -r -a accels <<<"$accel"
