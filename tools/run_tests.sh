@@ -92,6 +92,21 @@ static_checks() {  # compile database of the host configuration, one entry per s
 # The static checks run beside the host ctest, at a lower priority: the
 # QEMU vcan VMs in that suite run one at a time on one core (224 s of its
 # 232 s in the last clean-clone run), so the second core idles for half of it.
+declare -A bg_pids=()
+background_build() {  # background_build NAME FUNCTION: at nice 19, output in $logs/build-NAME.log
+  local name=$1 fn=$2
+  (
+    renice -n 19 "$BASHPID" >/dev/null 2>&1
+    "$fn" >"$logs/build-$name.log" 2>&1
+  ) &
+  bg_pids[$name]=$!
+}
+background_wait() {  # background_wait NAME: its exit status, its log printed
+  local rc=0
+  wait "${bg_pids[$1]}" || rc=$?
+  tail -n 40 "$logs/build-$1.log"
+  return "$rc"
+}
 static_in_background() {  # output to a log, printed when it is waited for
   renice -n 10 "$BASHPID" >/dev/null 2>&1
   static_checks >"$logs/static-checks.log" 2>&1
@@ -102,21 +117,6 @@ static_wait() {
   cat "$logs/static-checks.log"
   return "$rc"
 }
-
-stage "host: configure + build" configure_build "$prefix"
-static_in_background &
-static_pid=$!
-stage "host: ctest" run_ctest "$prefix" "$logs/ctest-host.log"
-stage "static checks (beside ctest)" static_wait
-stage "aarch64: configure + build" configure_build "$prefix-aarch64" \
-  -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/aarch64-linux-gnu.cmake -DAUVPLAN_BUILD_TOOLS=OFF
-stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE "vcan|heavy"
-stage "cortex-m7: configure + build" configure_build "$prefix-m7" \
-  -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/arm-none-eabi-cortex-m7.cmake
-stage "cortex-m7: size" m7_size
-# The scenario firmware in qemu-system-arm (mps2-an500), its lines compared
-# bit for bit with the host build's twin (firmware_m7_matches_host, ~3 s).
-stage "cortex-m7: run in qemu-system-arm" tools/firmware/run_m7_qemu.sh ctest "$prefix-m7" "$prefix"
 
 # Reliability (docs/reliability.md): sanitizers, fuzzing, static stack bounds.
 # AUVPLAN_RELIABILITY=0 skips them; AUVPLAN_FUZZ_SECONDS (default 5) per
@@ -133,6 +133,21 @@ fuzz_build() {  # clang; only the libFuzzer binaries (and the libraries they nee
     "${launcher[@]}" "${unity[@]}" "${san_build_flags[@]}" \
     "-DCMAKE_CXX_FLAGS=$fuzz_flags" "-DCMAKE_C_FLAGS=$fuzz_flags" &&
     cmake --build "$prefix-fuzz" -j "$jobs" --target fuzzers
+}
+# The fuzz targets in two halves side by side (each libFuzzer run is one
+# process on one core); a half's output is printed when both are done.
+fuzz_run() {
+  local seconds=${AUVPLAN_FUZZ_SECONDS:-5} rc=0 pid names=() half=() rest=() i
+  mapfile -t names < <(tools/checks/run_fuzzers.sh --list)
+  for i in "${!names[@]}"; do
+    if [ $((i % 2)) -eq 0 ]; then half+=("${names[$i]}"); else rest+=("${names[$i]}"); fi
+  done
+  tools/checks/run_fuzzers.sh "$prefix-fuzz" "$seconds" "${half[@]}" >"$logs/fuzz-a.log" 2>&1 &
+  pid=$!
+  tools/checks/run_fuzzers.sh "$prefix-fuzz" "$seconds" "${rest[@]}" >"$logs/fuzz-b.log" 2>&1 || rc=1
+  wait "$pid" || rc=1
+  cat "$logs/fuzz-a.log" "$logs/fuzz-b.log"
+  return "$rc"
 }
 sanitizer_reports() {  # sanitizer_reports DIR: prints the reports written there; fails if any
   local f n=0
@@ -178,6 +193,7 @@ tsan_build() {
     "-DCMAKE_CXX_FLAGS=$tsan_flags" "-DCMAKE_C_FLAGS=$tsan_flags" -DAUVPLAN_BUILD_TESTS=OFF &&
     cmake --build "$prefix-tsan" -j "$jobs" --target auvplan
 }
+stack_check() { tools/checks/check_stack.sh "$prefix-stack"; }
 tsan_ctest() {
   local reports=$logs_abs/tsan-reports rc
   rm -rf "$reports" && mkdir -p "$reports"
@@ -188,16 +204,40 @@ tsan_ctest() {
   sanitizer_reports "$reports" || rc=1
   return "$rc"
 }
+stage "host: configure + build" configure_build "$prefix"
+static_in_background &
+static_pid=$!
+# The TSan, libFuzzer and stack-check builds start here too, at nice 19:
+# they take the CPU the VM chain leaves idle (and later gaps: the aarch64
+# tests under qemu-user, the fuzz runs), and their stages below wait for
+# them (a stage's time is then the wait).
+if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
+  background_build tsan tsan_build
+  background_build fuzz fuzz_build
+  background_build stack stack_check
+fi
+stage "host: ctest" run_ctest "$prefix" "$logs/ctest-host.log"
+stage "static checks (beside ctest)" static_wait
+stage "aarch64: configure + build" configure_build "$prefix-aarch64" \
+  -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/aarch64-linux-gnu.cmake -DAUVPLAN_BUILD_TOOLS=OFF
+stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE "vcan|heavy"
+stage "cortex-m7: configure + build" configure_build "$prefix-m7" \
+  -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/arm-none-eabi-cortex-m7.cmake
+stage "cortex-m7: size" m7_size
+# The scenario firmware in qemu-system-arm (mps2-an500), its lines compared
+# bit for bit with the host build's twin (firmware_m7_matches_host, ~3 s).
+stage "cortex-m7: run in qemu-system-arm" tools/firmware/run_m7_qemu.sh ctest "$prefix-m7" "$prefix"
+
 if [ "${AUVPLAN_RELIABILITY:-1}" != 0 ]; then
   stage "asan+ubsan: configure + build" configure_build "$prefix-asan" "${san_build_flags[@]}" \
     "-DCMAKE_CXX_FLAGS=$asan_flags" "-DCMAKE_C_FLAGS=$asan_flags" -DAUVPLAN_SOAK_TICKS=200000 \
     -DAUVPLAN_BUILD_BENCH=OFF
   stage "asan+ubsan: ctest" asan_ctest
-  stage "tsan: configure + build (cli)" tsan_build
+  stage "tsan: configure + build (cli, background)" background_wait tsan
   stage "tsan: ctest (tune)" tsan_ctest
-  stage "fuzz: configure + build (clang)" fuzz_build
-  stage "fuzz: run" tools/checks/run_fuzzers.sh "$prefix-fuzz" "${AUVPLAN_FUZZ_SECONDS:-5}"
-  stage "stack: -fcallgraph-info check" tools/checks/check_stack.sh "$prefix-stack"
+  stage "fuzz: configure + build (clang, background)" background_wait fuzz
+  stage "fuzz: run" fuzz_run
+  stage "stack: -fcallgraph-info check (background)" background_wait stack
   # gcov line/branch figures of core, node, port_linux vs tools/checks/coverage_floors.txt
   stage "coverage: core, node, port_linux" tools/checks/run_coverage.sh "$prefix-cov"
 fi

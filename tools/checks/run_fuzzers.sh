@@ -10,6 +10,8 @@
 # tests/fuzz/regressions/<name>/ with the fix. Prints one line per target:
 # executions, rate, corpus size and coverage.
 #
+#   tools/checks/run_fuzzers.sh --list   prints the target names, one per line
+#
 # Long campaign (not in CI; docs/reliability.md):
 #   tools/checks/run_fuzzers.sh --long MINUTES BUILD_DIR [NAME...]
 # runs the targets one after the other under `nice -n 10`, MINUTES each, in
@@ -92,6 +94,10 @@ long_campaign() {
   return "$failed"
 }
 
+if [ "${1:-}" = --list ]; then
+  printf '%s\n' "${all_names[@]}"
+  exit 0
+fi
 if [ "${1:-}" = --long ]; then
   shift
   long_campaign "$@"
