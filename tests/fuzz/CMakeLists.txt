@@ -12,7 +12,7 @@ set(_fuzz_dir ${CMAKE_CURRENT_SOURCE_DIR})
 set(AUVPLAN_FUZZ_TARGETS "" CACHE INTERNAL "")
 
 function(auvplan_fuzz_target name)
-  cmake_parse_arguments(arg "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(arg "" "" "LIBS;FUZZ_OPTIONS" ${ARGN})
   set(src ${_fuzz_dir}/fuzz_${name}.cpp ${_fuzz_dir}/fuzz_support.cpp)
   add_executable(fuzz_${name}_replay ${src} ${_fuzz_dir}/replay_main.cpp)
   target_link_libraries(fuzz_${name}_replay PRIVATE ${arg_LIBS})
@@ -29,13 +29,18 @@ function(auvplan_fuzz_target name)
     target_link_libraries(fuzz_${name} PRIVATE ${arg_LIBS})
     target_include_directories(fuzz_${name} PRIVATE ${_fuzz_dir})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    target_compile_options(fuzz_${name} PRIVATE ${arg_FUZZ_OPTIONS})
     auvplan_warnings(fuzz_${name})
     set(AUVPLAN_FUZZ_TARGETS ${AUVPLAN_FUZZ_TARGETS} fuzz_${name} CACHE INTERNAL "")
   endif()
 endfunction()
 
 auvplan_fuzz_target(can_decode LIBS auvplan_node)
-auvplan_fuzz_target(node_frames LIBS auvplan_node)
+# node_frames: -O2 (the build's -O1 left Eigen's small vector operations
+# as calls; the planner's edge costs were half of the target's time) and
+# no coverage instrumentation in Eigen (sancov_ignore_eigen.txt).
+auvplan_fuzz_target(node_frames LIBS auvplan_node FUZZ_OPTIONS -O2
+  -fsanitize-coverage-ignorelist=${_fuzz_dir}/sancov_ignore_eigen.txt)
 auvplan_fuzz_target(planner LIBS auvplan_core)
 auvplan_fuzz_target(node_map LIBS auvplan_node)
 if(TARGET auvplan_scenario)

@@ -44,7 +44,12 @@ class Harness {
 
   void run() {
     PlannerConfig pc;
-    pc.dims = Dims{in_.range(2, 12), in_.range(2, 12), kDim == 3 ? in_.range(1, 5) : 1};
+    // up to 8 x 8 (x 3): paths still outrun the 1..16 frames sent per tick
+    // and the 1..200 expansions per tick, and no path came near the node's
+    // 512 waypoints on the older 12 x 12 x 5 either; planner searches on
+    // larger maps are the planner target's job. 4.6x fewer cells on average
+    // made each input 3-4x faster (docs/reliability.md).
+    pc.dims = Dims{in_.range(2, 8), in_.range(2, 8), kDim == 3 ? in_.range(1, 3) : 1};
     pc.corner_cutting = false;
     // sometimes a tiny queue, so that capacity_exceeded is reachable
     pc.queue_capacity = in_.flag() ? static_cast<std::uint32_t>(in_.range(1, 40)) : 0U;
@@ -86,10 +91,19 @@ class Harness {
     bus_->bus_state().bus_off = false;
     bus_->tx_room = -1;
     bus_->fail_sends = 0;
-    for (int i = 0; i < 30; ++i) tick();
+    // 21 ticks (210 ms) pass the 200 ms stale timeout and two status
+    // periods; after that, ticks of a quiet node (nothing queued, planned
+    // or published) only repeat heartbeats already checked.
+    for (int i = 0; i < 30 && (i < 21 || !quiet()); ++i) tick();
   }
 
  private:
+  [[nodiscard]] bool quiet() const {
+    return node_->state() != PlannerState::kPlanning && node_->queued_events() == 0U &&
+           !node_->box_in_progress() && !node_->clear_in_progress() && !node_->publishing() &&
+           bus_->rx_pending() == 0U;
+  }
+
   Cell cell(int slack) {
     return Cell{in_.range(-slack, dims_.width - 1 + slack),
                 in_.range(-slack, dims_.height - 1 + slack),

@@ -47,7 +47,7 @@ put("can_decode", "foreign", bytes([0x80]) + struct.pack("<I", 0x123) + bytes([1
 # ---- node_frames: programs for the harness (fuzz_node_frames.cpp)
 def node_program(dim3, ops, tiny_queue=False):
     out = bytearray([1 if dim3 else 0])
-    out += u16(9) + u16(9) + (u16(3) if dim3 else b"")  # 11 x 11 (x 4): range(2, 12)
+    out += u16(6) + u16(6) + (u16(2) if dim3 else b"")  # 8 x 8 (x 3): range(2, 8), range(1, 3)
     out += bytes([1 if tiny_queue else 0]) + (u16(5) if tiny_queue else b"")
     out += u16(0)  # no static obstacles
     out += u16(7) + u16(150) + u16(7) + u16(200)  # rx 8, expansions 151, tx 8, cells 201
@@ -63,10 +63,10 @@ def cellb(x, y, z, dim3):
 
 def ops_basic(dim3):
     o = bytearray()
-    o += bytes([3]) + cellb(9, 9, 2, dim3) + bytes([1])  # goal, counter in sequence
+    o += bytes([3]) + cellb(7, 7, 2, dim3) + bytes([1])  # goal, counter in sequence
     o += bytes([1]) + cellb(1, 1, 1, dim3) + u16(1) + u16(1) + u16(1) + bytes([1])  # position
     o += bytes([7]) + u16(7)  # 8 ticks
-    o += bytes([2]) + cellb(4, 4, 0, dim3) + cellb(5, 5, 2, dim3) + bytes([1, 1])  # box appear
+    o += bytes([2]) + cellb(3, 3, 0, dim3) + cellb(4, 4, 2, dim3) + bytes([1, 1])  # box appear
     o += bytes([8]) + u16(7)
     o += bytes([4]) + cellb(3, 3, 1, dim3) + bytes([10, 246, 0, 1, 1])  # current
     o += bytes([9]) + u16(7)

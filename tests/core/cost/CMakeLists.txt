@@ -66,3 +66,5 @@ set_tests_properties(cost.cost_distance_field_lemma_test PROPERTIES LABELS "cost
 # The full 3D recomputation (`cost_distance_field_lemma_test --full
 # --gtest_filter=*Table3D*`, about 130 s at -O3, 270 s under ASan) is run by
 # hand when the table or the lemma changes, not by the test command.
+auvplan_cost_test(cost_inputs_test cost_inputs_test.cpp)
+auvplan_cost_test(cost_uniform_current_change_test uniform_current_change_test.cpp)
