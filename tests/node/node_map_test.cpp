@@ -246,6 +246,30 @@ TEST(NodeMap, WriterRefusesWhatItCannotEncode) {
   in = r.in;
   std::vector<std::uint8_t> small(node_map_bytes(in) - 1);
   EXPECT_EQ(write_node_map(in, small.data(), small.size()), 0U);
+  EXPECT_EQ(write_node_map(in, nullptr, 1U << 20U), 0U);
+  for (const int dim : {0, 1, 4}) {
+    in = r.in;
+    in.dim = dim;
+    EXPECT_EQ(node_map_bytes(in), 0U) << dim;
+  }
+  // every side below 1 or above kNodeMapMaxSide, and too many cells
+  std::vector<std::uint8_t> none(1);
+  Input r3 = random_input(rng, 3, true, 0.2, false);
+  const Dims bad[] = {{0, 4, 1},     {4, 0, 1},     {4, 4, 0},          {65536, 1, 1},
+                      {1, 65536, 1}, {1, 1, 65536}, {8192, 8192, 2}};
+  for (const Dims& d : bad) {
+    in = r3.in;
+    in.dims = d;
+    EXPECT_EQ(node_map_bytes(in), 0U) << d.width << "x" << d.height << "x" << d.depth;
+    EXPECT_EQ(write_node_map(in, none.data(), none.size()), 0U);
+  }
+  in = r3.in;
+  in.dims = Dims{65535, 1, 1};  // the largest side: encodable
+  std::vector<std::uint8_t> row(65535, 0);
+  in.blocked = row.data();
+  in.start = Cell{0, 0, 0};
+  in.goal = Cell{65534, 0, 0};
+  EXPECT_GT(node_map_bytes(in), 0U);
 }
 
 class NodeMapBad : public ::testing::Test {
@@ -334,6 +358,24 @@ TEST_F(NodeMapBad, HeaderFields) {
   put_u32(c, 44, 0xFFFFFFFFU);  // goal.y = -1
   reseal(c);
   EXPECT_EQ(parse_error(c), "header.goal");
+  // each axis of each end, below 0 and at the size
+  const std::uint32_t size[3] = {static_cast<std::uint32_t>(r3_.in.dims.width),
+                                 static_cast<std::uint32_t>(r3_.in.dims.height),
+                                 static_cast<std::uint32_t>(r3_.in.dims.depth)};
+  for (std::size_t end = 0; end < 2; ++end) {
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      for (const std::uint32_t v : {0xFFFFFFFFU, size[axis]}) {
+        c = map3_;
+        put_u32(c, 28 + 12 * end + 4 * axis, v);
+        reseal(c);
+        EXPECT_EQ(parse_error(c), end == 0 ? "header.start" : "header.goal") << axis << " " << v;
+      }
+    }
+  }
+  c = map2_;
+  put_u32(c, 36, 1);  // start.z = 1 of a 2D map
+  reseal(c);
+  EXPECT_EQ(parse_error(c), "header.start");
   c = map2_;
   put_u32(c, 16, static_cast<std::uint32_t>(r2_.in.dims.width + 1));  // OBST no longer fits
   reseal(c);
@@ -428,6 +470,13 @@ TEST_F(NodeMapBad, CostRecords) {
   EXPECT_EQ(with_cost(geo(0.0, 1.0, 3.0)), "geo.cell_size");
   EXPECT_EQ(with_cost(geo(2.5, -1.0, 3.0)), "geo.depth_step");
   EXPECT_EQ(with_cost(geo(2.5, 1.0, __builtin_inf())), "geo.z0_depth");
+  // the upper ends (1e9 m and beyond) and NaN
+  EXPECT_EQ(with_cost(geo(1e9, 1.0, 3.0)), "geo.cell_size");
+  EXPECT_EQ(with_cost(geo(2.5, 2e9, 3.0)), "geo.depth_step");
+  EXPECT_EQ(with_cost(geo(2.5, __builtin_nan(""), 3.0)), "geo.depth_step");
+  EXPECT_EQ(with_cost(geo(2.5, 1.0, -1e9)), "geo.z0_depth");
+  EXPECT_EQ(with_cost(geo(2.5, 1.0, 1e9)), "geo.z0_depth");
+  EXPECT_EQ(with_cost(geo(2.5, 1.0, -999999999.0)), "");
   EXPECT_EQ(with_cost({12, 8, 0, 0, 0, 0, 0, 0, 0, 0}), "geo");
 }
 

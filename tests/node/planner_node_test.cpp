@@ -1396,5 +1396,19 @@ TEST(PlannerNodeWaypoints, TooManyWaypointsAreSentAsCells) {
   EXPECT_TRUE(valid_path(r.planner, cells, Cell{0, 0, 0}, Cell{19, 0, 0}));
 }
 
+// The heartbeat state names of the log and the diagnostics tools, and a
+// value outside the enum (a corrupted state byte) named as such.
+TEST(PlannerNode, StateNamesCoverEveryStateAndAnUnknownValue) {
+  EXPECT_STREQ(planner_state_name(PlannerState::kIdle), "idle");
+  EXPECT_STREQ(planner_state_name(PlannerState::kPlanning), "planning");
+  EXPECT_STREQ(planner_state_name(PlannerState::kPathValid), "path_valid");
+  EXPECT_STREQ(planner_state_name(PlannerState::kNoPath), "no_path");
+  EXPECT_STREQ(planner_state_name(PlannerState::kCapacityExceeded), "capacity_exceeded");
+  EXPECT_STREQ(planner_state_name(PlannerState::kStartBlocked), "start_blocked");
+  EXPECT_STREQ(planner_state_name(PlannerState::kGoalBlocked), "goal_blocked");
+  EXPECT_STREQ(planner_state_name(PlannerState::kInputStale), "input_stale");
+  EXPECT_STREQ(planner_state_name(static_cast<PlannerState>(200)), "unknown");
+}
+
 }  // namespace
 }  // namespace auvplan::node
