@@ -255,7 +255,7 @@ TEST(NodeMap, WriterRefusesWhatItCannotEncode) {
   // every side below 1 or above kNodeMapMaxSide, and too many cells
   std::vector<std::uint8_t> none(1);
   Input r3 = random_input(rng, 3, true, 0.2, false);
-  const Dims bad[] = {{0, 4, 1},     {4, 0, 1},     {4, 4, 0},          {65536, 1, 1},
+  const Dims bad[] = {{0, 4, 1},     {4, 0, 1},     {4, 4, 0},      {65536, 1, 1},
                       {1, 65536, 1}, {1, 1, 65536}, {8192, 8192, 2}};
   for (const Dims& d : bad) {
     in = r3.in;

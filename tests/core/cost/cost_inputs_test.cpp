@@ -160,10 +160,16 @@ void expect_short_arenas_refused(const PlannerConfig& cfg, const CostParams& par
 }
 
 TEST(CostInputs, EveryShortArenaIsRefusedInEveryCostMode) {
+  // small queue and path capacities: fewer bytes to sweep (the defaults
+  // are at least 4096 and 1024 entries)
   PlannerConfig c2;
   c2.dims = Dims{6, 5, 1};
+  c2.queue_capacity = 200;
+  c2.path_capacity = 40;
   PlannerConfig c3;
   c3.dims = Dims{4, 4, 3};
+  c3.queue_capacity = 600;
+  c3.path_capacity = 40;
   CostParams threat = valid_params();  // distance field + paper current, uniform
   CostParams boundary = valid_params();
   boundary.distance = DistanceMetric::kBoundary;
@@ -385,8 +391,7 @@ TEST(CostInputs, FlownMetricsOfEmptyRepeatedAndInfeasiblePolylines) {
   PathMetrics a;
   PathMetrics b;
   ASSERT_EQ(auvplan::flown_metrics(g, pl.cost(), plain, 3U, Plain2::kNoHeading, a), Status::kOk);
-  ASSERT_EQ(auvplan::flown_metrics(g, pl.cost(), repeated, 4U, Plain2::kNoHeading, b),
-            Status::kOk);
+  ASSERT_EQ(auvplan::flown_metrics(g, pl.cost(), repeated, 4U, Plain2::kNoHeading, b), Status::kOk);
   EXPECT_DOUBLE_EQ(a.L, 7.0);
   EXPECT_DOUBLE_EQ(a.turn, 2.0);  // one right angle: two 45-degree units
   EXPECT_DOUBLE_EQ(b.L, a.L);
@@ -404,7 +409,8 @@ TEST(CostInputs, FlownMetricsOfEmptyRepeatedAndInfeasiblePolylines) {
   EXPECT_TRUE(auvplan::segment_clear(g, pl.cost(), Cell{0, 0, 0}, Cell{7, 0, 0}));
 
   // a current of 1.5 m/s against the 1 m/s vehicle on the second segment
-  for (int y = 0; y < 6; ++y) ASSERT_EQ(pl.set_current(Cell{4, y, 0}, Vec3(0.0, -1.5, 0.0)), Status::kOk);
+  for (int y = 0; y < 6; ++y)
+    ASSERT_EQ(pl.set_current(Cell{4, y, 0}, Vec3(0.0, -1.5, 0.0)), Status::kOk);
   ASSERT_EQ(auvplan::flown_metrics(g, pl.cost(), plain, 3U, Plain2::kNoHeading, c), Status::kOk);
   EXPECT_EQ(c.energy, auvplan::kInfinity);
   EXPECT_DOUBLE_EQ(c.L, a.L);

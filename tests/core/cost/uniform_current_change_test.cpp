@@ -38,8 +38,7 @@ template <int kDim, bool kLattice>
 void run_changes(CurrentModel model, bool rederive, std::uint64_t seed) {
   const std::string what = "dim " + std::to_string(kDim) + (kLattice ? " lattice" : " plain") +
                            " model " + std::to_string(static_cast<int>(model)) +
-                           (rederive ? " rederive" : " restart") + " seed " +
-                           std::to_string(seed);
+                           (rederive ? " rederive" : " restart") + " seed " + std::to_string(seed);
   CostRng rng(seed);
   const Dims dims{9, 7, kDim == 3 ? 3 : 1};
   CostParams p;
