@@ -16,7 +16,12 @@ const char* invalid_cost_field(const CostParams& p) noexcept {
   if (p.distance != DistanceMetric::kCentre && p.distance != DistanceMetric::kBoundary) {
     return "distance";
   }
+  if (p.turn_mode != TurnMode::kGreedy && p.turn_mode != TurnMode::kLattice) return "turn_mode";
   if (!finite_non_negative(p.k)) return "k";
+  if (p.model != CurrentModel::kNone && p.model != CurrentModel::kPaper &&
+      p.model != CurrentModel::kEnergy) {
+    return "model";
+  }
   if (!finite_non_negative(p.a)) return "a";
   for (const double w : p.weights) {
     if (!finite_non_negative(w)) return "weights";

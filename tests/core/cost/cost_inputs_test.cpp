@@ -37,6 +37,7 @@ using auvplan::PathMetrics;
 using auvplan::PlannerConfig;
 using auvplan::SizingFit;
 using auvplan::Status;
+using auvplan::TurnMode;
 using auvplan::Vec3;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -73,6 +74,8 @@ const BadField kBadFields[] = {
     {"r_max", [](CostParams& p) { p.r_max = 15.5; }},
     {"r_min", [](CostParams& p) { p.r_min = 3.0; }},  // above r_max
     {"distance", [](CostParams& p) { p.distance = static_cast<DistanceMetric>(7); }},
+    {"turn_mode", [](CostParams& p) { p.turn_mode = static_cast<TurnMode>(2); }},
+    {"model", [](CostParams& p) { p.model = static_cast<CurrentModel>(3); }},
     {"k", [](CostParams& p) { p.k = -0.1; }},
     {"a", [](CostParams& p) { p.a = -1.0; }},
     {"a", [](CostParams& p) { p.a = kInf; }},

@@ -54,7 +54,7 @@ struct CostParams {
 
 /// Which field of CostParams is wrong, or nullptr. Checks finiteness and
 /// domains: c, k, a, weights >= 0; 0 <= r_min <= r_max <= 15; V > 0; a
-/// known distance metric.
+/// known distance metric, turn mode and current model.
 const char* invalid_cost_field(const CostParams& p) noexcept;
 
 /// Index of the paper's angle class nearest to the angle whose cosine is
