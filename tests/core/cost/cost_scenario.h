@@ -57,6 +57,7 @@ struct Spec {
   double vortex_w = 0.0;  ///< vertical component added in 3D
   double density = 0.1;
   std::uint64_t seed = 0;
+  bool rederive_on_current_change = false;  ///< PlannerConfig's option
 
   std::string describe() const {
     const auvplan::CostParams& p = params;
@@ -235,6 +236,7 @@ class World {
     auvplan::PlannerConfig cfg;
     cfg.dims = spec_.dims;
     cfg.corner_cutting = spec_.corner_cutting;
+    cfg.rederive_on_current_change = spec_.rederive_on_current_change;
     auvplan::CostParams k0 = spec_.params;
     k0.k = 0.0;
     if (lattice && lattice_.init(cfg, spec_.params) != auvplan::Status::kOk) return false;
@@ -353,6 +355,17 @@ class World {
     ref_k0_.set_current(to_ref(c), to_ref(w));
     for (auto* p : planners_lattice()) ok_ &= (*p)->set_current(c, w) == auvplan::Status::kOk;
     for (auto* p : planners_plain()) ok_ &= (*p)->set_current(c, w) == auvplan::Status::kOk;
+  }
+
+  /// Replaces the uniform current everywhere (uniform fields only): `w` is
+  /// quantised to mm/s first, as the core stores it.
+  void set_uniform_current(const auvplan::Vec3& w) {
+    auvplan::Vec3 q = quantised(w);
+    if (kDim == 2) q.z() = 0.0;
+    ref_.set_uniform_current(to_ref(q));
+    ref_k0_.set_uniform_current(to_ref(q));
+    for (auto* p : planners_lattice()) ok_ &= (*p)->set_uniform_current(q) == auvplan::Status::kOk;
+    for (auto* p : planners_plain()) ok_ &= (*p)->set_uniform_current(q) == auvplan::Status::kOk;
   }
 
   /// Moves the vehicle along `path` by up to `steps` moves; updates every planner.

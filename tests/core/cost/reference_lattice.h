@@ -295,6 +295,36 @@ class LatticeReference {
     return kInf;
   }
 
+  /// Optimal cost without T from `start` to every cell (index()), kInf
+  /// where unreachable: the same Dijkstra as optimum(), run to the end.
+  std::vector<double> costs_from(const P3& start) const {
+    refresh();
+    std::vector<double> dist(cells(), kInf);
+    if (!inside(start) || blocked(start)) return dist;
+    using Item = std::pair<double, std::size_t>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    dist[index(start)] = 0.0;
+    open.push({0.0, index(start)});
+    while (!open.empty()) {
+      const Item top = open.top();
+      open.pop();
+      if (top.first > dist[top.second]) continue;
+      const P3 c = cell(top.second);
+      for (int m = 0; m < num_moves(); ++m) {
+        const double e = edge(c, m);
+        if (e == kInf) continue;
+        const Move& mv = move(m);
+        const std::size_t next = index(P3{c.x + mv.dx, c.y + mv.dy, c.z + mv.dz});
+        const double nd = top.first + e;
+        if (nd < dist[next]) {
+          dist[next] = nd;
+          open.push({nd, next});
+        }
+      }
+    }
+    return dist;
+  }
+
   /// Cost of the given path (consecutive cells), starting with `heading`;
   /// kInf when a move is not a neighbour move or is not allowed.
   double path_cost(const std::vector<P3>& path, int heading, bool with_turn = true) const {

@@ -40,14 +40,15 @@ class CellGraph {
     f(goal_);
   }
 
+  /// A lower bound of the cost from state a to state b (Cost::heuristic).
   [[nodiscard]] double heuristic(std::uint32_t a, std::uint32_t b) const noexcept {
-    return grid_->distance(a, b) * cost_->heuristic_scale();
+    return heuristic(grid_->cell(a), grid_->cell(b));
   }
   /// The same heuristic from grid cells (the search caches the start's cell
   /// and derives a neighbour's from the expanded one: no index division).
   [[nodiscard]] Cell point(std::uint32_t s) const noexcept { return grid_->cell(s); }
   [[nodiscard]] double heuristic(const Cell& a, const Cell& b) const noexcept {
-    return grid_distance(a.x - b.x, a.y - b.y, a.z - b.z) * cost_->heuristic_scale();
+    return cost_->heuristic(b.x - a.x, b.y - a.y, b.z - a.z);
   }
 
   // Both directions read the 3x3(x3) occupancy around the expanded cell

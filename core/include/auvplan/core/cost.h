@@ -6,6 +6,14 @@
 //   double heuristic_scale() const;
 //       a factor f such that edge(...) >= f * move length for every edge,
 //       so that f * grid_distance is an admissible, consistent heuristic;
+//   double heuristic(dx, dy, dz) const;
+//       a lower bound h(D) of the cost of any path whose moves add up to D,
+//       with h(D) <= c + h(D - v) for every move v of cost c (consistent)
+//       and h(A + B) <= h(A) + h(B) (D* Lite's k_m); f * grid_distance(D)
+//       qualifies;
+//   bool heuristic_pending() const;  std::uint32_t build_heuristic(units);
+//       a heuristic being rebuilt in slices: no search reads heuristic()
+//       until heuristic_pending() is false;
 //   double turn(int incoming, int outgoing) const;   // steering term T >= 0
 //   bool has_turn_cost() const;                      // any T > 0 at all
 //   double threat(std::uint32_t cell) const;         // kInfinity: cannot enter
@@ -59,6 +67,11 @@ struct LengthCost {
     return Moves<kDim>::move(move).length;
   }
   double heuristic_scale() const noexcept { return 1.0; }
+  double heuristic(std::int32_t dx, std::int32_t dy, std::int32_t dz) const noexcept {
+    return grid_distance(dx, dy, dz);
+  }
+  bool heuristic_pending() const noexcept { return false; }
+  std::uint32_t build_heuristic(std::uint32_t /*max_units*/) noexcept { return 0; }
 };
 
 }  // namespace auvplan

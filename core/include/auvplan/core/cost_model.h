@@ -19,6 +19,7 @@
 #include "auvplan/core/distance_field.h"
 #include "auvplan/core/geometry.h"
 #include "auvplan/core/grid.h"
+#include "auvplan/core/move_bound.h"
 #include "auvplan/core/status.h"
 
 namespace auvplan {
@@ -101,6 +102,11 @@ class CostModel {
     }
     refresh_uniform_tables();
     refresh_heuristic();
+    bound_ = MoveBound<kDim>{};
+    bound_on_ = false;
+    refresh_bound();
+    while (heuristic_pending()) (void)build_heuristic(0xFFFFFFFFU);
+    lowered_ = false;
     return Status::kOk;
   }
 
@@ -116,6 +122,32 @@ class CostModel {
   /// Steering cost of arriving with move h (or kNoHeading) and leaving with d.
   [[nodiscard]] double turn(int h, int d) const noexcept { return turn_[h][d]; }
   [[nodiscard]] double heuristic_scale() const noexcept { return heuristic_scale_; }
+
+  /// Lower bound of the cost of any path whose moves add up to (dx, dy, dz)
+  /// (dz = 0 in 2D), consistent and additive along paths (cost.h). With a
+  /// uniform current under the paper or energy model: the move-floor bound
+  /// (MoveBound), each move's floor its exact cost in the current without
+  /// the threat; otherwise heuristic_scale() x the free-space distance.
+  /// O(MoveBound::kMaxPlanes).
+  [[nodiscard]] double heuristic(std::int32_t dx, std::int32_t dy,
+                                 std::int32_t dz) const noexcept {
+    if (bound_on_) return bound_(dx, dy, dz);
+    return grid_distance(dx, dy, dz) * heuristic_scale_;
+  }
+  /// Whether a new move-floor bound is being built (build_heuristic()):
+  /// no search may read heuristic() until it is done. O(1).
+  [[nodiscard]] bool heuristic_pending() const noexcept { return bound_.building(); }
+  /// At most max_units units of that build (MoveBound::kBuildUnits in all);
+  /// returns the units used. O(max_units).
+  std::uint32_t build_heuristic(std::uint32_t max_units) noexcept {
+    const std::uint32_t used = bound_.build(max_units);
+    if (!bound_.building()) bound_on_ = bound_.ready() && bound_wanted_;
+    return used;
+  }
+  /// Whether the last set_uniform_current() may have lowered heuristic()
+  /// somewhere (then stored keys are no longer lower bounds: the search
+  /// must restart). O(1).
+  [[nodiscard]] bool heuristic_lowered() const noexcept { return lowered_; }
   [[nodiscard]] bool has_turn_cost() const noexcept { return params_.k > 0.0; }
 
   /// The part of an edge's cost that depends on the current (base + a*delta).
@@ -202,8 +234,11 @@ class CostModel {
     const Status st = current_.set_uniform(w);
     if (st != Status::kOk) return st;
     params_.uniform_current = current_.at(0U);
+    const double scale = heuristic_scale_;
+    const bool was_on = bound_on_;
     refresh_uniform_tables();
     refresh_heuristic();
+    lowered_ = refresh_bound() || heuristic_scale_ < scale || (was_on && !bound_on_);
     return Status::kOk;
   }
 
@@ -254,6 +289,28 @@ class CostModel {
                            : 1.0;
   }
 
+  // The move floors of a uniform current (its exact cost per move, without
+  // the threat), and whether the bound from them is wanted: it beats the
+  // scaled distance only when the current makes moves differ. Starts a
+  // rebuild unless the bound in use stays valid for the new floors (no
+  // floor below the one it was built for); returns whether it started one
+  // (the bound may be lower somewhere: the caller restarts the search).
+  // O(kMoves).
+  bool refresh_bound() noexcept {
+    const bool paper = params_.model == CurrentModel::kPaper && params_.a > 0.0;
+    const bool energy = params_.model == CurrentModel::kEnergy;
+    bound_wanted_ =
+        current_.uniform() && (paper || energy) && current_.on_edge(0U, 0U).squaredNorm() > 0.0;
+    if (!bound_wanted_) {
+      bound_on_ = false;
+      return false;
+    }
+    if (bound_on_ && bound_.admits(uniform_edge_)) return false;
+    bound_on_ = false;
+    bound_.begin(uniform_edge_, heuristic_scale_);
+    return true;
+  }
+
   CostParams params_{};
   const Grid<kDim>* grid_ = nullptr;
   DistanceField<kDim> dist_;
@@ -262,6 +319,10 @@ class CostModel {
   double turn_[kMoves + 1][kMoves] = {};
   double uniform_edge_[kMoves] = {};
   double heuristic_scale_ = 1.0;
+  MoveBound<kDim> bound_;
+  bool bound_wanted_ = false;  ///< a uniform current that makes move costs differ
+  bool bound_on_ = false;      ///< heuristic() reads bound_
+  bool lowered_ = false;       ///< see heuristic_lowered()
 };
 
 }  // namespace auvplan

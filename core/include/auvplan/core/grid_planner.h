@@ -429,18 +429,19 @@ class GridPlanner {
   /// Replaces a uniform current (cost models with a current field only).
   /// O(moves). A value equal to the stored one after quantisation (mm/s)
   /// changes nothing. Otherwise every edge changes: the search restarts
-  /// (sliced) when the heuristic scale shrank, and else either restarts or
+  /// (sliced) when the heuristic may have become lower somewhere
+  /// (Cost::heuristic_lowered: a stronger current, or a new move-floor
+  /// bound, built in step()), and else either restarts or
   /// re-derives every vertex in a sliced pass (rederive_on_current_change).
   /// kInvalidArgument for a per-cell field or a bad value.
   template <class Vector>
   [[nodiscard]] Status set_uniform_current(const Vector& w) noexcept {
     if (!ready_) return Status::kNotInitialised;
     const auto before = cost_.current().at(0U);
-    const double scale = cost_.heuristic_scale();
     const Status st = cost_.set_uniform_current(w);
     if (st != Status::kOk) return st;
     if (cost_.current().at(0U) == before) return Status::kOk;
-    if (cost_.heuristic_scale() < scale || !rederive_on_current_) {
+    if (cost_.heuristic_lowered() || !rederive_on_current_) {
       restart();
       return Status::kOk;
     }
@@ -691,6 +692,7 @@ class GridPlanner {
 
   Status run_step(Work& w, std::uint32_t& expansions) noexcept {
     if (!apply_changes(w)) return Status::kInProgress;
+    if (!continue_heuristic(w)) return Status::kInProgress;
     if (!has_goal_ || !has_start_) return Status::kInvalidArgument;
     if (grid_.blocked(start_cell_)) return Status::kStartBlocked;
     if (grid_.blocked(goal_) || cost_.threat(goal_) == kInfinity) return Status::kGoalBlocked;
@@ -747,6 +749,22 @@ class GridPlanner {
       last_result_ = out;
       return out;
     }
+  }
+
+  // A heuristic being rebuilt (a new uniform current) is finished before
+  // any search reads it, one unit of budget per unit of the build. False
+  // when the budget ran out first.
+  bool continue_heuristic(Work& w) noexcept {
+    while (cost_.heuristic_pending()) {
+      const std::uint64_t units = w.left / kUnit;
+      if (units == 0) return false;
+      const std::uint32_t max_units =
+          units > 0xFFFFFFFFULL ? 0xFFFFFFFFU : static_cast<std::uint32_t>(units);
+      const std::uint32_t used = cost_.build_heuristic(max_units);
+      w.charge(static_cast<std::uint64_t>(used < max_units ? used : max_units) * kUnit);
+      if (used == 0) break;
+    }
+    return !cost_.heuristic_pending();
   }
 
   void recover() noexcept {

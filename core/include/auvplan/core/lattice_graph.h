@@ -47,14 +47,15 @@ class LatticeGraph {
     for (int h = 0; h < kHeadings; ++h) f(state(goal_, h));
   }
 
+  /// A lower bound of the cost from state a to state b (Cost::heuristic).
   [[nodiscard]] double heuristic(std::uint32_t a, std::uint32_t b) const noexcept {
-    return grid_->distance(cell_of(a), cell_of(b)) * cost_->heuristic_scale();
+    return heuristic(point(a), point(b));
   }
   /// The grid cell of state s and the heuristic between grid cells (see
   /// CellGraph).
   [[nodiscard]] Cell point(std::uint32_t s) const noexcept { return grid_->cell(cell_of(s)); }
   [[nodiscard]] double heuristic(const Cell& a, const Cell& b) const noexcept {
-    return grid_distance(a.x - b.x, a.y - b.y, a.z - b.z) * cost_->heuristic_scale();
+    return cost_->heuristic(b.x - a.x, b.y - a.y, b.z - a.z);
   }
 
   template <class F>
