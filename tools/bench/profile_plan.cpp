@@ -4,6 +4,9 @@
 //   valgrind --tool=callgrind --collect-atstart=no --toggle-collect=plan_once
 //     BUILD/tools/bench/auvplan-profile-plan 2 512 0.2
 // Prints expansions so that instructions per expansion can be computed.
+// A fourth argument "greedy" plans with the benchmark's full cost (the
+// paper model, c 0.5, r_max 3, k 1 greedy, a 1, 0.5 along +x) instead of
+// the length.
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -11,7 +14,10 @@
 #include <memory>
 #include <vector>
 
+#include <cstring>
+
 #include <auvplan/core/arena.h>
+#include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
 
 namespace {
@@ -31,15 +37,27 @@ __attribute__((noinline)) Status plan_once(P& p) {
   return p.plan();
 }
 
-template <int kDim>
-int run(int n, double density) {
-  using P = GridPlanner<kDim>;
+CostParams full_cost() {
+  CostParams c;
+  c.c = 0.5;
+  c.r_max = 3.0;
+  c.k = 1.0;
+  c.turn_mode = TurnMode::kGreedy;
+  c.a = 1.0;
+  c.model = CurrentModel::kPaper;
+  c.uniform_current = Vec3(0.5, 0.0, 0.0);
+  return c;
+}
+
+template <int kDim, class Cost>
+int run(int n, double density, const typename Cost::Params& params) {
+  using P = GridPlanner<kDim, Cost>;
   PlannerConfig cfg;
   cfg.dims = Dims{n, n, kDim == 3 ? n : 1};
-  std::vector<std::uint8_t> mem(P::bytes_required(cfg));
+  std::vector<std::uint8_t> mem(P::bytes_required(cfg, params));
   Arena arena(mem.data(), mem.size());
   auto p = std::make_unique<P>();
-  if (p->init(arena, cfg) != Status::kOk) return 1;
+  if (p->init(arena, cfg, params) != Status::kOk) return 1;
   for (int z = 0; z < cfg.dims.depth; ++z)
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x)
@@ -47,6 +65,7 @@ int run(int n, double density) {
   const Cell s{0, 0, 0};
   const Cell g{n - 1, n - 1, kDim == 3 ? n - 1 : 0};
   for (const Cell& c : {s, g}) (void)p->set_blocked(c, false);
+  (void)p->step(0xFFFFFFFFU);  // the distance field's repair (greedy), outside plan_once
   (void)p->set_goal(g);
   (void)p->set_start(s);
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,5 +92,9 @@ int main(int argc, char** argv) {
   const int dim = argc > 1 ? std::atoi(argv[1]) : 2;
   const int n = argc > 2 ? std::atoi(argv[2]) : 512;
   const double density = argc > 3 ? std::atof(argv[3]) : 0.2;
-  return dim == 3 ? run<3>(n, density) : run<2>(n, density);
+  if (argc > 4 && std::strcmp(argv[4], "greedy") == 0) {
+    return dim == 3 ? run<3, CostModel<3>>(n, density, full_cost())
+                    : run<2, CostModel<2>>(n, density, full_cost());
+  }
+  return dim == 3 ? run<3, LengthCost<3>>(n, density, {}) : run<2, LengthCost<2>>(n, density, {});
 }

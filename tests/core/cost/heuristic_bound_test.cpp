@@ -63,8 +63,7 @@ bool check_heuristic(const Graph& graph, const World<kDim>& world, CostRng& rng,
       const Cell t{s.x + mv.dx, s.y + mv.dy, s.z + mv.dz};
       const double ht = graph.heuristic(start, t);
       if (!not_above(ht, h + e)) {
-        ADD_FAILURE() << where << " inconsistent: h(t) = " << ht << " > h(s) " << h << " + c "
-                      << e;
+        ADD_FAILURE() << where << " inconsistent: h(t) = " << ht << " > h(s) " << h << " + c " << e;
         good = false;
         return;
       }
@@ -145,19 +144,19 @@ void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events
         }
       }
       ASSERT_TRUE(world.ok()) << spec.describe() << " core refused an event (" << what << ")";
-      const std::string where = spec.describe() + " rederive=" +
-                                std::to_string(spec.rederive_on_current_change) + " event " +
-                                std::to_string(e) + " (" + what + ")";
-      bool good = check_cost(world.lattice(), world.ref(), world, true, e, "[lattice] " + where,
-                             tally);
+      const std::string where = spec.describe() +
+                                " rederive=" + std::to_string(spec.rederive_on_current_change) +
+                                " event " + std::to_string(e) + " (" + what + ")";
+      bool good =
+          check_cost(world.lattice(), world.ref(), world, true, e, "[lattice] " + where, tally);
       last_ok = good && world.lattice()->path_size() > 1 &&
                 world.lattice().path().front() == to_ref(world.start());
       last_ok &= world.ref().optimum(to_ref(world.start()), world.ref_heading(),
                                      to_ref(world.goal()), true) != ref::kInf;
-      good &= check_cost(world.plain(), world.ref_k0(), world, false, e + 1,
-                         "[plain k=0] " + where, tally);
-      good &= check_cost(world.greedy(), world.ref_k0(), world, false, e + 2,
-                         "[greedy] " + where, tally);
+      good &= check_cost(world.plain(), world.ref_k0(), world, false, e + 1, "[plain k=0] " + where,
+                         tally);
+      good &= check_cost(world.greedy(), world.ref_k0(), world, false, e + 2, "[greedy] " + where,
+                         tally);
       good &= check_heuristic(world.lattice()->graph(), world, rng, "[lattice h] " + where, tally);
       good &= check_heuristic(world.plain()->graph(), world, rng, "[plain h] " + where, tally);
       const auto& cm = world.plain()->cost();
@@ -181,8 +180,8 @@ void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events
 
 TEST(CostHeuristicBound, RandomTwoD) {
   Tally t;
-  run_family<2>(0x4E0B0002ULL, 90, 12, 8, t);
-  EXPECT_GT(t.bound_scenarios, 20);
+  run_family<2>(0x4E0B0002ULL, 240, 14, 10, t);
+  EXPECT_GT(t.bound_scenarios, 60);
   std::cout << "[figures] heuristic_bound dim=2 scenarios=" << t.scenarios
             << " plan_checks=" << t.checks << " bound_checks=" << t.bound_checks
             << " current_changes=" << t.current_changes
@@ -191,8 +190,8 @@ TEST(CostHeuristicBound, RandomTwoD) {
 
 TEST(CostHeuristicBound, RandomThreeD) {
   Tally t;
-  run_family<3>(0x4E0B0003ULL, 36, 6, 6, t);
-  EXPECT_GT(t.bound_scenarios, 8);
+  run_family<3>(0x4E0B0003ULL, 80, 7, 8, t);
+  EXPECT_GT(t.bound_scenarios, 20);
   std::cout << "[figures] heuristic_bound dim=3 scenarios=" << t.scenarios
             << " plan_checks=" << t.checks << " bound_checks=" << t.bound_checks
             << " current_changes=" << t.current_changes

@@ -129,8 +129,7 @@ class CostModel {
   /// (MoveBound), each move's floor its exact cost in the current without
   /// the threat; otherwise heuristic_scale() x the free-space distance.
   /// O(MoveBound::kMaxPlanes).
-  [[nodiscard]] double heuristic(std::int32_t dx, std::int32_t dy,
-                                 std::int32_t dz) const noexcept {
+  [[nodiscard]] double heuristic(std::int32_t dx, std::int32_t dy, std::int32_t dz) const noexcept {
     if (bound_on_) return bound_(dx, dy, dz);
     return grid_distance(dx, dy, dz) * heuristic_scale_;
   }

@@ -24,7 +24,7 @@
 // Built in slices (build()), so that a new current never costs more than
 // a step's budget: C(kMoves, kDim) candidate vertices (28 in 2D, 2600 in
 // 3D), each a kDim x kDim solve and kMoves checks, then the samples. No heap,
-// no exceptions; the object holds everything (about 3.5 KiB in 3D).
+// no exceptions; the object holds everything (2.2 KiB in 2D, 5.8 KiB in 3D).
 #pragma once
 
 #include <cstdint>
@@ -39,10 +39,10 @@ class MoveBound {
   using M = Moves<kDim>;
   static constexpr int kMoves = M::kCount;
   static constexpr int kOrthants = kDim == 2 ? 4 : 8;
-  static constexpr int kMaxPlanes = 16;                       ///< kept vertices per orthant
-  /// P has at most 2 kMoves - 4 vertices, plus the 8 / 48 seeds (begin())
+  static constexpr int kMaxPlanes = 16;  ///< kept vertices per orthant
+  /// P has at most 2 kMoves - 4 vertices, plus the 8 / 48 seeds (seed())
   static constexpr int kMaxVertices = kDim == 2 ? 24 : 104;
-  static constexpr int kSampleMax = 4;                        ///< sample components 0..4
+  static constexpr int kSampleMax = 4;  ///< sample components 0..4
   static constexpr int kSide = kSampleMax + 1;
   static constexpr int kSamplesPerOrthant = kDim == 2 ? kSide * kSide : kSide * kSide * kSide;
   static constexpr std::uint32_t kBases = kDim == 2 ? 28U : 2600U;  ///< C(kMoves, kDim)
@@ -52,33 +52,22 @@ class MoveBound {
   /// instructions or less; measured in docs/performance.md).
   static constexpr std::uint32_t kBasesPerUnit = 3;
   static constexpr std::uint32_t kSamplesPerUnit = 1;
-  static constexpr std::uint32_t kBuildUnits =
-      (kBases + kBasesPerUnit - 1) / kBasesPerUnit + (kSamples + kSamplesPerUnit - 1) / kSamplesPerUnit;
+  static constexpr int kSeedUnits = kDim == 2 ? 2 : 6;  ///< one per permutation (below)
+  static constexpr std::uint32_t kBuildUnits = kSeedUnits +
+                                               (kBases + kBasesPerUnit - 1) / kBasesPerUnit +
+                                               (kSamples + kSamplesPerUnit - 1) / kSamplesPerUnit;
 
   /// Starts a build for these floors (kInfinity: the move never exists),
   /// given a scale f with floors[m] >= f x length(m) for every move: the
-  /// dual vertices of f x the free-space distance join the candidates, so
-  /// that directions P is unbounded in (no path in free space) keep that
-  /// bound. The bound reads 0 everywhere until build() has finished.
-  /// O(kSeeds x kMoves).
+  /// dual vertices of f x the free-space distance join the candidates (the
+  /// build's first unit), so that directions P is unbounded in (no path in
+  /// free space) keep that bound. The bound reads 0 everywhere until
+  /// build() has finished. O(kMoves).
   void begin(const double floors[kMoves], double scale) noexcept {
     for (int m = 0; m < kMoves; ++m) floor_[m] = floors[m];
+    scale_ = scale;
+    seed_ = 0;
     vertices_ = 0;
-    // grid_distance in sorted |components| a >= b >= c is a + (sqrt 2 - 1) b
-    // + (sqrt 3 - sqrt 2) c: its dual vertices are the signed permutations
-    // of (1, sqrt 2 - 1, sqrt 3 - sqrt 2)
-    const double w[3] = {scale, scale * (kSqrt2 - 1.0), scale * (kSqrt3 - kSqrt2)};
-    static constexpr int kPerm3[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
-                                         {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-    static constexpr int kPerm2[2][3] = {{0, 1, 2}, {1, 0, 2}};
-    for (int q = 0; q < (kDim == 2 ? 2 : 6); ++q) {
-      const int* perm = kDim == 2 ? kPerm2[q] : kPerm3[q];
-      for (int sg = 0; sg < (1 << kDim); ++sg) {
-        double y[3] = {0.0, 0.0, 0.0};
-        for (int c = 0; c < kDim; ++c) y[c] = (((sg >> c) & 1) != 0 ? -1.0 : 1.0) * w[perm[c]];
-        add_vertex(y);
-      }
-    }
     for (int o = 0; o < kOrthants; ++o) planes_[o].n = 0;
     basis_ = 0;
     ia_ = 0;
@@ -97,13 +86,15 @@ class MoveBound {
   std::uint32_t build(std::uint32_t max_units) noexcept {
     std::uint32_t used = 0;
     while (building_ && used < max_units) {
-      if (basis_ < kBases) {
+      if (seed_ < kSeedUnits) {
+        seed(seed_++);
+      } else if (basis_ < kBases) {
         for (std::uint32_t i = 0; i < kBasesPerUnit && basis_ < kBases; ++i) next_basis();
       } else if (sample_ < kSamples) {
         for (std::uint32_t i = 0; i < kSamplesPerUnit && sample_ < kSamples; ++i) next_sample();
       }
       ++used;
-      if (basis_ == kBases && sample_ == kSamples) {
+      if (seed_ == kSeedUnits && basis_ == kBases && sample_ == kSamples) {
         building_ = false;
         ready_ = true;
       }
@@ -151,6 +142,23 @@ class MoveBound {
     double z[kMaxPlanes];
     int n;
   };
+
+  // grid_distance in sorted |components| a >= b >= c is a + (sqrt 2 - 1) b
+  // + (sqrt 3 - sqrt 2) c: its dual vertices are the signed permutations of
+  // (1, sqrt 2 - 1, sqrt 3 - sqrt 2), here times the scale. One unit per
+  // permutation: its 4 / 8 sign patterns, each checked against every move.
+  void seed(int q) noexcept {
+    const double w[3] = {scale_, scale_ * (kSqrt2 - 1.0), scale_ * (kSqrt3 - kSqrt2)};
+    static constexpr int kPerm3[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                         {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    static constexpr int kPerm2[2][3] = {{0, 1, 2}, {1, 0, 2}};
+    const int* perm = kDim == 2 ? kPerm2[q] : kPerm3[q];
+    for (int sg = 0; sg < (1 << kDim); ++sg) {
+      double y[3] = {0.0, 0.0, 0.0};
+      for (int c = 0; c < kDim; ++c) y[c] = (((sg >> c) & 1) != 0 ? -1.0 : 1.0) * w[perm[c]];
+      add_vertex(y);
+    }
+  }
 
   static double comp(int m, int axis) noexcept {
     const auto mv = M::move(m);
@@ -274,6 +282,8 @@ class MoveBound {
   }
 
   double floor_[kMoves] = {};
+  double scale_ = 1.0;
+  int seed_ = 0;
   double vx_[kMaxVertices][3] = {};
   int vertices_ = 0;
   Planes planes_[kOrthants] = {};
