@@ -20,7 +20,8 @@
 // Real-time contract: every call after init() is O(1), O(its budget) or
 // O(the size of the change it reports); the bound is in each comment. Work
 // that can outgrow a tick (distance-field repair, re-deriving the vertices
-// a change touched, clearing after a restart, path extraction) is queued in
+// a change touched, a new heuristic's build, clearing after a restart, path
+// extraction) is queued in
 // fixed memory and done inside step(n), charged to the same budget in
 // expansion-equivalents (unit costs: DStarLite and the step() comment).
 //
@@ -485,7 +486,8 @@ class GridPlanner {
   }
 
   /// Runs at most `max_expansions` expansion-equivalents of work, in this
-  /// order: distance-field repair, re-deriving queued vertices, a pending
+  /// order: distance-field repair, re-deriving queued vertices, a new
+  /// heuristic's build (Cost::build_heuristic, one unit each), a pending
   /// restart's clearing, expansions, path extraction. Unit costs (one unit
   /// = one expansion, kDegree relaxations): re-deriving one state 1;
   /// extracting one path cell 1; one queue pop or dirty-queue entry
