@@ -116,7 +116,7 @@ class CostModel {
     const double j = threat_[dist_.d2(to)];
     if (j == kInfinity) return kInfinity;
     if (current_.uniform()) return uniform_edge_[d] + j;
-    return current_edge(d, current_.on_edge(from, to)) + j;
+    return field_edge(from, to, d, j);
   }
 
   /// Steering cost of arriving with move h (or kNoHeading) and leaving with d.
@@ -286,6 +286,13 @@ class CostModel {
     heuristic_scale_ = params_.model == CurrentModel::kEnergy
                            ? params_.speed / (params_.speed + current_.max_speed())
                            : 1.0;
+  }
+
+  // edge() in a per-cell field. Out of line, so that edge()'s uniform path
+  // (the common one) needs no stack frame and stays a few instructions.
+  [[gnu::noinline]] double field_edge(std::uint32_t from, std::uint32_t to, int d,
+                                      double j) const noexcept {
+    return current_edge(d, current_.on_edge(from, to)) + j;
   }
 
   // The move floors of a uniform current (its exact cost per move, without

@@ -113,9 +113,11 @@ class MoveBound {
   }
 
   /// The bound for displacement (dx, dy, dz) (dz = 0 in 2D): >= 0, 0 before
-  /// the build has finished. O(kMaxPlanes).
-  [[nodiscard]] double operator()(std::int32_t dx, std::int32_t dy,
-                                  std::int32_t dz) const noexcept {
+  /// the build has finished. O(kMaxPlanes). Out of line: inlined into the
+  /// search's key computation it made GCC stop inlining that (+15 %
+  /// instructions on the Moving AI maze, docs/performance.md).
+  [[gnu::noinline]] [[nodiscard]] double operator()(std::int32_t dx, std::int32_t dy,
+                                                    std::int32_t dz) const noexcept {
     const int o = static_cast<int>(dx < 0) | (static_cast<int>(dy < 0) << 1) |
                   (kDim == 3 ? (static_cast<int>(dz < 0) << 2) : 0);
     const Planes& p = planes_[o];
