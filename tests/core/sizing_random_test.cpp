@@ -180,18 +180,12 @@ TEST(SizingRandom, RecommendedFitsRandomMaps3DLattice) {
 // The default queue is not enough for one of the maps above: a replan
 // overflows it, restarts by itself and then fits (queue_peak says so). The
 // replan is kept from giving up earlier for its raise work (ratio 0).
-// The first such map among those seeds is taken (it was seed 204 until the
-// move-floor heuristic made that search narrower).
+// Seed 222 is the first of the seeds above whose default run overflows (it
+// was 204 until the move-floor heuristic made that search narrower).
 TEST(SizingRandom, DefaultQueueOverflowsAReplanOnA3DMap) {
   using P = GridPlanner<3, CostModel<3>, false>;
-  std::uint64_t seed = 200;
-  Peaks k;
-  for (; seed < 200U + static_cast<std::uint64_t>(kMaps); ++seed) {
-    k = random_run<P>(Dims{40, 40, 36}, seed, SizingFit::kDefault, 0.0);
-    if (k.recoveries > 0U) break;
-  }
-  std::printf("default queue overflowed (and recovered) on seed %llu\n",
-              static_cast<unsigned long long>(seed));
+  const std::uint64_t seed = 222;
+  const Peaks k = random_run<P>(Dims{40, 40, 36}, seed, SizingFit::kDefault, 0.0);
   EXPECT_EQ(k.queue, k.queue_capacity);
   EXPECT_EQ(k.queue_capacity, P::queue_capacity_for(auvplan::PlannerConfig{Dims{40, 40, 36}}));
   EXPECT_GE(k.recoveries, 1U);
