@@ -21,7 +21,7 @@
 #include "cost_scenario.h"
 
 namespace auvplan_test {
-namespace {
+namespace heuristic_bound {
 
 using auvplan::Cell;
 using auvplan::Status;
@@ -263,5 +263,5 @@ TEST(CostHeuristicBound, BuildIsSlicedIntoSteps) {
   EXPECT_DOUBLE_EQ(late->cost().heuristic(5, 4, 3), early->cost().heuristic(5, 4, 3));
 }
 
-}  // namespace
+}  // namespace heuristic_bound
 }  // namespace auvplan_test
