@@ -2,7 +2,9 @@
 # The whole test suite, as CI runs it (.ci/run):
 #   1. host build (Release) and its CTest suite
 #   2. static checks (clang-format, clang-tidy, cppcheck), beside the host ctest
-#   3. aarch64 cross build, unit tests under qemu-user (labels vcan and heavy excluded)
+#   3. aarch64 cross build, unit tests under qemu-user (label heavy excluded),
+#      and its static auvplan-node through the vcan e2e checks in an arm64
+#      VM (vcan_aarch64_node_e2e, qemu-system-aarch64; docs/vcan_testing.md)
 #   4. Cortex-M7 bare-metal build, code size and static RAM
 #   5. reliability (docs/reliability.md): the unit tests (core, node, port,
 #      reliability, fuzz replays and the host tools with the CLI) under
@@ -220,7 +222,9 @@ stage "host: ctest" run_ctest "$prefix" "$logs/ctest-host.log"
 stage "static checks (beside ctest)" static_wait
 stage "aarch64: configure + build" configure_build "$prefix-aarch64" \
   -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/aarch64-linux-gnu.cmake -DAUVPLAN_BUILD_TOOLS=OFF
-stage "aarch64: ctest (qemu-user)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE "vcan|heavy"
+# The cross build's only vcan test is vcan_aarch64_node_e2e (an arm64 VM,
+# started first, beside the qemu-user tests on the other core).
+stage "aarch64: ctest (qemu-user, arm64 VM)" run_ctest "$prefix-aarch64" "$logs/ctest-aarch64.log" -LE heavy
 stage "cortex-m7: configure + build" configure_build "$prefix-m7" \
   -DCMAKE_TOOLCHAIN_FILE="$top"/tools/toolchains/arm-none-eabi-cortex-m7.cmake
 stage "cortex-m7: size" m7_size

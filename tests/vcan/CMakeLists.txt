@@ -3,6 +3,28 @@
 # Host packages: qemu-system-x86, busybox-static, cpio, can-utils, iproute2
 # (tc), python3-can (for /usr/bin/python3) and the Debian archive (first run
 # only: the kernel .deb is cached in the build tree).
+# The aarch64 cross build (tools/run_tests.sh, stage "aarch64: ctest"): its
+# static auvplan-node in an arm64 VM (qemu-system-aarch64, Debian's arm64
+# kernel and user land; AUVPLAN_VCAN_ARCH=aarch64), through the e2e checks
+# of vcan_node_e2e: the same script, the node loading the e2e scenario's
+# node map (the build has no scenario reader), a 10 s soak instead of 20,
+# no sim mission and no python-can client (no Python in the guest: the
+# checks run on the host after the VM). The soak's plan 1 must hash as
+# node_e2e.plan, as on the host build. Label vcan, like the host's.
+if(CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_CROSSCOMPILING
+   AND CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+  if(TARGET auvplan-node)
+    set(_map ${CMAKE_SOURCE_DIR}/tests/node/maps/node_e2e.avnm)
+    add_test(NAME vcan_aarch64_node_e2e
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
+              ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_inside.sh $<TARGET_FILE:auvplan-node>
+              ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json vcan0 - - 10 ${_map} ${_map})
+    # not run under the cross build's emulator: run_in_qemu.sh is a host script
+    set_tests_properties(vcan_aarch64_node_e2e PROPERTIES LABELS "vcan" TIMEOUT 400
+      ENVIRONMENT AUVPLAN_VCAN_ARCH=aarch64 COST 1000)  # started first: the longest test
+  endif()
+  return()
+endif()
 if(NOT (CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND NOT CMAKE_CROSSCOMPILING))
   return()
 endif()

@@ -24,6 +24,13 @@
 #   stop_pid PID [SIGNAL]      sends SIGNAL (default TERM), waits, untracks;
 #                              returns PID's exit status
 #   pass                       prints "verdict PASS" and exits 0
+#   vcan_python SCRIPT ARGS... runs /usr/bin/python3 SCRIPT ARGS...; with
+#                              AUVPLAN_VCAN_CHECK_DIR set (the aarch64 VM,
+#                              which has no Python: run_in_qemu.sh) it copies
+#                              each ARG that is a file under $work there,
+#                              appends the command to its checks.sh (run on
+#                              the host after the VM) and returns 0
+#   vcan_has_python            true unless the checks are deferred that way
 
 _vcan_name=vcan
 _vcan_pids=""
@@ -123,4 +130,26 @@ stop_pid() {
   wait "$1" || rc=$?
   vcan_untrack "$1"
   return "$rc"
+}
+
+vcan_has_python() { [ -z "${AUVPLAN_VCAN_CHECK_DIR:-}" ]; }
+
+_vcan_deferred=0
+vcan_python() {
+  if vcan_has_python; then
+    /usr/bin/python3 "$@"
+    return
+  fi
+  local dir=$AUVPLAN_VCAN_CHECK_DIR a line
+  _vcan_deferred=$((_vcan_deferred + 1))
+  line="python3"
+  for a in "$@"; do
+    if [ -n "$work" ] && [ -f "$a" ] && [ "${a#"$work"/}" != "$a" ]; then
+      cp "$a" "$dir/$_vcan_deferred-$(basename "$a")" || fail "cannot copy $a to $dir"
+      a="$_vcan_deferred-$(basename "$a")"
+    fi
+    line="$line $(printf '%q' "$a")"
+  done
+  echo "$line || rc=1" >>"$dir/checks.sh" || fail "cannot write $dir/checks.sh"
+  vcan_note "deferred to the host: $line"
 }

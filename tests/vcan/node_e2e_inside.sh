@@ -1,6 +1,6 @@
 #!/bin/bash
 # node_e2e_inside.sh NODE_BINARY SCENARIO.json [IFNAME [SIM_BINARY MISSION.json|- -
-#                   [SOAK_SECONDS [SOAK_MAP]]]]
+#                   [SOAK_SECONDS [SOAK_MAP [NODE_INPUT]]]]]
 #
 # Runs inside the vcan VM (tests/vcan/run_in_qemu.sh) or on any Linux box
 # with a CAN interface up. Starts auvplan-node on IFNAME with the scenario,
@@ -14,8 +14,14 @@
 # (default 20) under a cangen flood, checked by node_soak_check.py (RSS
 # flat, counters moving, plans coming); the soak's node loads SOAK_MAP
 # (default SCENARIO), e.g. the scenario's node map (docs/node.md, "Node
-# maps"), recognised by its magic. Each part runs whatever the one before
-# said; the script fails if any failed.
+# maps"), recognised by its magic; if SOAK_MAP is a node map M.avnm with
+# M.plan beside it, the soak's first plan on the bus must be that plan, bit
+# for bit. NODE_INPUT (default SCENARIO; the checks always read SCENARIO)
+# is what the first node loads: the scenario's node map for a node built
+# without the scenario reader (the aarch64 build). In the aarch64 VM
+# (no Python in the guest: vcan_python in lib.sh) the python-can client
+# round trip is left out and the checks run on the host afterwards. Each
+# part runs whatever the one before said; the script fails if any failed.
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
@@ -25,6 +31,7 @@ mission="${5:-}"
 here=$(dirname "$(realpath "$0")")
 dbc="$here/../../tools/can/auvplan.dbc"
 python=/usr/bin/python3  # Debian's, with python3-can
+node_input=$(realpath "${8:-$scenario}")
 # shellcheck source=tests/vcan/lib.sh
 . "$here/lib.sh"
 vcan_init node_e2e_inside
@@ -35,8 +42,10 @@ vcan_show "candump -L $ifname" "$dump" 60
 
 need_cmds cansend candump
 [ -x "$bin" ] || fail "$bin is not executable"
-[ -x "$python" ] || fail "$python not found"
-"$python" -c "import can" 2>/dev/null || fail "python3-can is not installed for $python"
+if vcan_has_python; then
+  [ -x "$python" ] || fail "$python not found"
+  "$python" -c "import can" 2>/dev/null || fail "python3-can is not installed for $python"
+fi
 ip link show "$ifname" >/dev/null 2>&1 || fail "no interface $ifname"
 
 # Route of the test (cells). Frames below are these values encoded by hand
@@ -48,7 +57,7 @@ malformed=3
 
 candump_start "$ifname" "$dump"  # the probe frame is not one the node listens to
 
-"$bin" --can "$ifname" --scenario "$scenario" --tick-ms 10 >"$nodelog" 2>&1 &
+"$bin" --can "$ifname" --scenario "$node_input" --tick-ms 10 >"$nodelog" 2>&1 &
 node_pid=$!
 vcan_track "$node_pid"
 # the first heartbeat goes out on the first tick
@@ -77,9 +86,13 @@ sleep 3
 
 stop_pid "$pos_pid"
 sleep 0.3
-vcan_note "python-can client round trip"
-"$python" "$here/node_e2e_client.py" "$ifname" 15,3,1 3,12,1 10 || fail "python-can client round trip"
-sleep 1.2
+if vcan_has_python; then
+  vcan_note "python-can client round trip"
+  "$python" "$here/node_e2e_client.py" "$ifname" 15,3,1 3,12,1 10 || fail "python-can client round trip"
+  sleep 1.2
+else
+  vcan_note "no Python in this VM: python-can client round trip left out"
+fi
 
 node_rc=0
 stop_pid "$node_pid" INT || node_rc=$?
@@ -97,7 +110,7 @@ else
   cp "$dump" "$work/main.log"
 fi
 checker_rc=0
-"$python" "$here/node_e2e_check.py" "$dbc" "$scenario" "$work/main.log" \
+vcan_python "$here/node_e2e_check.py" "$dbc" "$scenario" "$work/main.log" \
   --goal "$goal" --vehicle "$vehicle" --obstacle "$obstacle" --malformed "$malformed" ||
   checker_rc=$?
 mission_rc=0
@@ -112,6 +125,9 @@ fi
 # VmRSS/RssAnon sampled from /proc at each Goal switch (shell builtins only).
 soak_s="${6:-20}"
 soak_map=$(realpath "${7:-$scenario}")
+soak_ref=()  # the map's --plan-once line: plan 1 on the bus must match it
+[ "${soak_map%.avnm}" = "$soak_map" ] || [ ! -f "${soak_map%.avnm}.plan" ] ||
+  soak_ref=("${soak_map%.avnm}.plan")
 soak_dump="$work/soak_candump.log"
 soak_log="$work/soak_node.log"
 soak_mem="$work/soak_mem.txt"
@@ -124,6 +140,7 @@ candump_start "$ifname,18A00020:1FFFFFF0,18A00013:1FFFFFFF,18DA0F00:1FFFFF00" "$
 node_pid=$!
 vcan_track "$node_pid"
 wait_for "$soak_log" "node: plan 1," 300 "$node_pid" || fail "soak: no first plan"
+sleep 0.3  # its waypoints go out before the flood
 for args in "-e -I 18A00012 -L 8 -D 0E00002083040A04" "-e -I 18A00010 -L r -D r" \
   "-e -I 18A00011 -L r -D r" "-e -I i -L r -D r" "-I r -L r -D r"; do
   # shellcheck disable=SC2086  # word splitting of the cangen options is meant
@@ -155,7 +172,8 @@ stop_pid "$node_pid" INT || node_rc=$?
 sleep 0.2
 stop_pid "$dump_pid"
 grep 'stopped by signal' "$soak_log"
-"$python" "$here/node_soak_check.py" "$dbc" "$soak_dump" "$soak_mem" "$soak_s" || fail "soak checker"
+vcan_python "$here/node_soak_check.py" "$dbc" "$soak_dump" "$soak_mem" "$soak_s" "${soak_ref[@]}" ||
+  fail "soak checker"
 [ "$checker_rc" = 0 ] || fail "checker"
 [ "$mission_rc" = 0 ] || fail "mission (sim_mission_inside.sh)"
 pass

@@ -1,5 +1,5 @@
 #!/bin/bash
-# node_faults_inside.sh NODE_BINARY SCENARIO.json [IFNAME]
+# node_faults_inside.sh NODE_BINARY SCENARIO.json [IFNAME [NODE_INPUT]]
 #
 # Kernel-level faults against the real auvplan-node daemon (runs inside the
 # vcan VM, tests/vcan/run_in_qemu.sh, or on a Linux box with CAN as root).
@@ -18,13 +18,16 @@
 #   4. restart: SIGKILL in the middle of a publication, a new process with
 #      the same boot counter, SIGTERM in the middle of a publication
 #      (node_restart_check.py, the CTest vcan_node_restart).
+# NODE_INPUT (default SCENARIO; the checkers always read SCENARIO) is what
+# the nodes load, e.g. the scenario's node map for the aarch64 build. In the
+# aarch64 VM the checkers run on the host afterwards (vcan_python, lib.sh).
 set -u
 bin=$(realpath "${1:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 scenario=$(realpath "${2:?usage: $0 NODE_BINARY SCENARIO [IFNAME]}")
 ifname="${3:-vcan0}"
 here=$(dirname "$(realpath "$0")")
 dbc="$here/../../tools/can/auvplan.dbc"
-python=/usr/bin/python3
+node_input=$(realpath "${4:-$scenario}")
 # shellcheck source=tests/vcan/lib.sh
 . "$here/lib.sh"
 vcan_init node_faults_inside
@@ -39,7 +42,7 @@ vcan_show "candump -L $ifname" "$dump" 80
 
 need_cmds cansend candump cangen tc
 [ -x "$bin" ] || fail "$bin is not executable"
-[ -x "$python" ] || fail "$python not found"
+vcan_has_python && { [ -x /usr/bin/python3 ] || fail "/usr/bin/python3 not found"; }
 ip link show "$ifname" >/dev/null 2>&1 || fail "no interface $ifname"
 t_start=$(date +%s%N)
 
@@ -47,7 +50,7 @@ t_start=$(date +%s%N)
 # (the flood hits a node that is planning); no stale timeout in the way.
 tick_ms=10
 max_rx=32
-node_args=(--can "$ifname" --scenario "$scenario" --tick-ms "$tick_ms" --max-expansions 200
+node_args=(--can "$ifname" --scenario "$node_input" --tick-ms "$tick_ms" --max-expansions 200
            --max-rx "$max_rx" --stale-ms 600000)
 node_pid=""
 
@@ -254,7 +257,7 @@ cat "$nodelog"
 echo "--- auvplan-node stderr (run 2)"
 cat "$nodelog2"
 fact script_ms $((($(date +%s%N) - t_start) / 1000000))
-"$python" "$here/node_faults_check.py" "$dbc" "$scenario" "$dump" "$facts" || fail "checker"
+vcan_python "$here/node_faults_check.py" "$dbc" "$scenario" "$dump" "$facts" || fail "checker"
 
 # ---- run 3: killed and restarted (node_restart_check.py; CTest vcan_node_restart)
 # A node (--idle, a boot counter file) plans the scenario's goal through a
@@ -324,5 +327,5 @@ echo "--- auvplan-node stderr (run 3, killed)"
 cat "$nodelog3"
 echo "--- auvplan-node stderr (run 4, restarted)"
 cat "$nodelog4"
-"$python" "$here/node_restart_check.py" "$dbc" "$scenario" "$dump3" || fail "restart checker"
+vcan_python "$here/node_restart_check.py" "$dbc" "$scenario" "$dump3" || fail "restart checker"
 pass

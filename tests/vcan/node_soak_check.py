@@ -10,11 +10,17 @@
   Expansions go up, and every rolling counter of the node steps +1 mod 16;
 - plans keep coming: a complete PlanHeader + waypoints in every WINDOW_S
   window, the last Goal's plan among them.
+- with PLAN_ONCE (the node map's `auvplan-node --plan-once` line, e.g.
+  tests/node/maps/node_e2e.plan): the node's plan 1 (the map's start to its
+  goal, before the first Goal frame) is complete and its waypoints have the
+  line's cell count and FNV-1a path hash, so the plan on the bus is the one
+  the host build plans, bit for bit, whichever build the node is.
 Prints the samples, counters and plan count. Exit 0 when every check passes.
 
-usage: node_soak_check.py DBC CANDUMP_LOG MEM_SAMPLES SOAK_SECONDS
+usage: node_soak_check.py DBC CANDUMP_LOG MEM_SAMPLES SOAK_SECONDS [PLAN_ONCE]
 """
 import os
+import re
 import sys
 
 sys.dont_write_bytecode = True
@@ -28,8 +34,20 @@ COUNTED = {"Heartbeat": ["UptimeS"], "DiagnosticsRx": ["FramesReceived", "Frames
            "DiagnosticsPlanner": ["Expansions"]}
 
 
+def path_hash(cells):
+    """FNV-1a over x, y, z of each cell as 4 little-endian bytes (tools/node/main.cpp, --plan-once)."""
+    h = 0xCBF29CE484222325
+    for cell in cells:
+        for v in cell:
+            for b in range(4):
+                h ^= ((v & 0xFFFFFFFF) >> (8 * b)) & 0xFF
+                h = (h * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
 def main():
     dbc, log, mem_path, soak_s = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+    plan_once = sys.argv[5] if len(sys.argv) > 5 else None
     messages = e2e.parse_dbc(dbc)
     frames = e2e.read_log(log)
     failures = []
@@ -60,12 +78,13 @@ def main():
         if name in series:
             series[name].append((t, s))
         if name == "PlanHeader":
-            cur = {"id": s["PlanId"], "count": s["WaypointCount"], "t": t, "n": 0}
+            cur = {"id": s["PlanId"], "count": s["WaypointCount"], "t": t, "n": 0, "cells": []}
             plans.append(cur)
         elif name == "Waypoint" and cur is not None:
             if s["PlanIdLow"] == cur["id"] & 0xFF and s["Sequence"] == cur["n"]:
                 cur["n"] += 1
                 cur["t_end"] = t
+                cur["cells"].append((s["CellX"], s["CellY"], s["CellZ"]))
     if not check(frames and series["Heartbeat"], "no heartbeats in the soak log"):
         return 1
     t0 = series["Heartbeat"][0][0]
@@ -95,6 +114,21 @@ def main():
     complete = [p for p in plans if p["n"] == p["count"] and p["count"] > 0]
     if goals:
         check(any(p["t"] > goals[-1] for p in complete), "no complete plan after the last Goal")
+
+    if plan_once:
+        with open(plan_once, encoding="ascii") as f:
+            ref = re.search(r"(\d+) cells, path hash ([0-9a-f]{16})", f.read())
+        if check(ref is not None, f"{plan_once}: no 'N cells, path hash H' in it"):
+            n_ref, h_ref = int(ref.group(1)), int(ref.group(2), 16)
+            first = [p for p in plans if p["id"] == 1 and (not goals or p["t"] < goals[0])]
+            if check(bool(first) and first[0]["n"] == first[0]["count"],
+                     "plan 1 (the map's start to goal) is not complete on the bus before the first Goal"):
+                cells = first[0]["cells"]
+                h = path_hash(cells)
+                print(f"node_soak_check: plan 1 on the bus: {len(cells)} cells, path hash {h:016x} "
+                      f"({os.path.basename(plan_once)}: {n_ref} cells, {h_ref:016x})")
+                check(len(cells) == n_ref and h == h_ref,
+                      f"plan 1 on the bus is not the plan of {plan_once}")
 
     samples, partial = [], 0
     with open(mem_path, encoding="ascii") as f:
