@@ -165,7 +165,8 @@ TEST(NodeMapExport, CommittedMapsAreCurrent) {
       {"vortex_2d", "tools/scenarios/vortex_2d.yaml"},
       {"paper_3d_current", "tools/scenarios/paper_3d_current.yaml"},
       {"map3d_dynamic", "tools/scenarios/paper/map3d_dynamic.yaml"},
-      {"node_e2e", "tests/vcan/node_e2e_scenario.json"}};
+      {"node_e2e", "tests/vcan/node_e2e_scenario.json"},
+      {"node_faults", "tests/vcan/node_faults_scenario.json"}};
   for (const auto& [name, scenario] : maps) {
     EXPECT_EQ(
         read_bytes(kRoot / "tests/node/maps" / (std::string(name) + ".avnm")),

@@ -22,6 +22,17 @@ if(CMAKE_HOST_SYSTEM_NAME STREQUAL "Linux" AND CMAKE_CROSSCOMPILING
     # not run under the cross build's emulator: run_in_qemu.sh is a host script
     set_tests_properties(vcan_aarch64_node_e2e PROPERTIES LABELS "vcan" TIMEOUT 400
       ENVIRONMENT AUVPLAN_VCAN_ARCH=aarch64 COST 1000)  # started first: the longest test
+    # The fault test too (the faults scenario's node map), by hand only:
+    # label heavy, which the CI stage leaves out (a 75-80 s VM run, over its
+    # time budget); `ctest --test-dir build-aarch64 -L vcan` runs both.
+    add_test(NAME vcan_aarch64_node_faults
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_in_qemu.sh ${CMAKE_BINARY_DIR}
+              ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_inside.sh $<TARGET_FILE:auvplan-node>
+              ${CMAKE_CURRENT_SOURCE_DIR}/node_faults_scenario.json vcan0
+              ${CMAKE_SOURCE_DIR}/tests/node/maps/node_faults.avnm)
+    set_tests_properties(vcan_aarch64_node_faults PROPERTIES LABELS "vcan;heavy" TIMEOUT 400
+      ENVIRONMENT AUVPLAN_VCAN_ARCH=aarch64 RESOURCE_LOCK vcan_vm_aarch64)
+    set_tests_properties(vcan_aarch64_node_e2e PROPERTIES RESOURCE_LOCK vcan_vm_aarch64)
   endif()
   return()
 endif()

@@ -122,7 +122,7 @@ flock 9  # one preparer at a time; boots run in parallel afterwards
 # maintainer scripts run; none is needed for these programs). Rebuilt when
 # the package list changes; delete vcan-vm-aarch64/ for newer packages.
 userland_pkgs="busybox-static bash coreutils grep sed mawk findutils procps iproute2 \
-can-utils usr-is-merged"
+can-utils libc-bin usr-is-merged"
 apt_arm64() {  # apt_arm64 apt-get|apt-cache ARGS...
   local tool=$1
   shift
@@ -139,7 +139,9 @@ if [ "$arch" = aarch64 ]; then
     touch "$vm/apt/.updated"
   fi
   userland="$vm/userland"
-  if [ "$(cat "$userland/.packages" 2>/dev/null)" != "$userland_pkgs" ]; then
+  # the links the maintainer scripts would make: the awk alternative, /bin/sh
+  userland_stamp="$userland_pkgs; links awk sh"
+  if [ "$(cat "$userland/.packages" 2>/dev/null)" != "$userland_stamp" ]; then
     echo "run_in_qemu: downloading the arm64 user land ($userland_pkgs and what they depend on)" >&2
     # shellcheck disable=SC2086  # the package list is meant to split
     apt_arm64 apt-get install --download-only -y $userland_pkgs >&2 ||
@@ -149,7 +151,9 @@ if [ "$arch" = aarch64 ]; then
       dpkg-deb -x "$d" "$userland.tmp" || die "dpkg-deb -x $d failed"
     done
     [ -x "$userland.tmp/bin/busybox" ] || die "no bin/busybox in the arm64 user land"
-    echo "$userland_pkgs" >"$userland.tmp/.packages"
+    [ -e "$userland.tmp/usr/bin/awk" ] || ln -s mawk "$userland.tmp/usr/bin/awk"
+    [ -e "$userland.tmp/bin/sh" ] || ln -s bash "$userland.tmp/bin/sh"
+    echo "$userland_stamp" >"$userland.tmp/.packages"
     rm -rf "$userland" && mv "$userland.tmp" "$userland"
   fi
   busybox="$userland/bin/busybox"
