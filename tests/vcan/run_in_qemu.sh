@@ -143,6 +143,7 @@ if [ "$arch" = aarch64 ]; then
   userland_stamp="$userland_pkgs; links awk sh"
   if [ "$(cat "$userland/.packages" 2>/dev/null)" != "$userland_stamp" ]; then
     echo "run_in_qemu: downloading the arm64 user land ($userland_pkgs and what they depend on)" >&2
+    rm -f "$vm"/apt/cache/archives/*.deb  # only this closure is unpacked
     # shellcheck disable=SC2086  # the package list is meant to split
     apt_arm64 apt-get install --download-only -y $userland_pkgs >&2 ||
       die "apt-get install --download-only (arm64) failed"
