@@ -27,35 +27,9 @@
 #include <auvplan/core/status.h>
 #include <auvplan/core/waypoints.h>
 #include <auvplan/node/node_core.h>
+#include <auvplan/node/planner_traits.h>
 
 namespace auvplan::node {
-
-namespace detail {
-
-/// Whether the planner's cost model has a (uniform or per-cell) current field.
-template <class P, class = void>
-struct HasCurrentField : std::false_type {};
-template <class P>
-struct HasCurrentField<P,
-                       std::void_t<decltype(std::declval<const P&>().cost().current().uniform())>>
-    : std::true_type {};
-
-/// Whether the cost model has an obstacle threat radius (CostParams::r_max).
-template <class P, class = void>
-struct HasThreat : std::false_type {};
-template <class P>
-struct HasThreat<P, std::void_t<decltype(std::declval<const P&>().cost().params().r_max)>>
-    : std::true_type {};
-
-/// Whether set_box / set_current only queue their work for step(n) (the
-/// planner's kQueuedField), so that step's budget pays for it.
-template <class P, class = void>
-struct DefersChanges : std::false_type {};
-template <class P>
-struct DefersChanges<P, std::void_t<decltype(P::kQueuedField)>>
-    : std::integral_constant<bool, P::kQueuedField> {};
-
-}  // namespace detail
 
 /// kQueueCapacity: obstacle reports waiting (the FIFO; positions, goals,
 /// currents and commands have slots). kMaxPathCells: the longest plan the
