@@ -65,9 +65,10 @@ auvplan_vcan_test(vcan_selftest auvplan-can-selftest selftest_inside.sh)
 if(TARGET auvplan-sim)
   # The soak's node loads the scenario's node map (tests/node/maps/node_e2e.avnm,
   # kept current by tools_node_map): node maps on the bus, no extra boot.
+  # 60 s of soak (12 windows of 5 s); ten minutes by hand (docs/vcan_testing.md).
   auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh
     ${CMAKE_CURRENT_SOURCE_DIR}/node_e2e_scenario.json vcan0 $<TARGET_FILE:auvplan-sim>
-    ${CMAKE_CURRENT_SOURCE_DIR}/sim_mission_scenario.json 20
+    ${CMAKE_CURRENT_SOURCE_DIR}/sim_mission_scenario.json 60
     ${CMAKE_SOURCE_DIR}/tests/node/maps/node_e2e.avnm)
 else()
   auvplan_vcan_test(vcan_node_e2e auvplan-node node_e2e_inside.sh

@@ -120,7 +120,7 @@ if [ -n "$sim_bin" ] && [ "$sim_bin" != - ]; then
 fi
 
 # ---- soak (node_soak_check.py): a fresh node under a cangen flood for
-# SOAK_S seconds (6th argument; default 20 in CI, 600 by hand: docs/
+# SOAK_S seconds (6th argument; default 20, 60 in CI, 600 by hand: docs/
 # vcan_testing.md), the Goal switched every 1.5 s so that plans keep coming.
 # VmRSS/RssAnon sampled from /proc at each Goal switch (shell builtins only).
 soak_s="${6:-20}"
