@@ -56,6 +56,7 @@ cmake_language(DEFER CALL auvplan_core_discover)
 auvplan_core_test(core_planner_random_test planner_random_test.cpp)
 auvplan_core_test(core_free_space_test free_space_test.cpp)
 auvplan_core_test(core_indexed_heap_test indexed_heap_test.cpp)
+auvplan_core_test(core_bucket_queue_test bucket_queue_test.cpp)
 auvplan_core_test(core_capacity_test capacity_test.cpp)
 auvplan_core_test(core_bad_input_test bad_input_test.cpp)
 

@@ -18,9 +18,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include "auvplan/core/arena.h"
 #include "auvplan/core/geometry.h"
+#include "auvplan/core/bucket_queue.h"
 #include "auvplan/core/indexed_heap.h"
 #include "auvplan/core/status.h"
 
@@ -68,9 +70,15 @@ struct SearchStats {
 template <class Graph>
 class DStarLite {
  public:
+  /// The priority queue: the k1-bucketed one for 3D cell graphs, where it is
+  /// faster (its heap stays small and in cache); the plain heap elsewhere,
+  /// where the buckets cost more than they save (docs/performance.md).
+  using Queue =
+      std::conditional_t<Graph::kDims == 3 && Graph::kHeadings == 1, BucketQueue, IndexedHeap>;
+
   static constexpr std::size_t bytes_required(std::uint32_t states,
                                               std::uint32_t queue_capacity) noexcept {
-    return arena_bytes_for<double>(states) + IndexedHeap::bytes_required(states, queue_capacity);
+    return arena_bytes_for<double>(states) + Queue::bytes_required(states, queue_capacity);
   }
 
   /// Takes bytes_required() from `arena`. `graph` must outlive the planner.
@@ -117,6 +125,9 @@ class DStarLite {
   static constexpr int kDegree = Graph::kHeadings == 1 ? Graph::kMoves : Graph::kHeadings;
   static constexpr std::uint64_t kExpansionTicks = Work::kTicksPerUnit;
   static constexpr std::uint64_t kPopTicks = Work::kTicksPerUnit / kDegree;
+  /// Moving one entry from a bucket list into the queue's heap
+  /// (BucketQueue::settle(): an unlink and a sift-up) is 1/32 of an expansion.
+  static constexpr std::uint64_t kMoveTicks = Work::kTicksPerUnit / 32U;
   static constexpr std::uint64_t kResetStatesPerUnit = 16U * static_cast<std::uint64_t>(kDegree);
   /// States cleared per unit of budget (kept under its old name).
   static constexpr std::uint64_t kResetPerExpansion = kResetStatesPerUnit;
@@ -204,6 +215,15 @@ class DStarLite {
       if (raising_) {
         if (!continue_raise(w)) break;
         continue;
+      }
+      if constexpr (Queue::kSettles) {
+        // the queue's top must be its minimum: move waiting buckets into
+        // its heap first, kMoveTicks per entry moved
+        std::uint64_t moves = w.left / kMoveTicks;
+        const std::uint64_t offered = moves;
+        const bool settled = heap_.settle(moves);
+        w.charge((offered - moves) * kMoveTicks);
+        if (!settled) break;
       }
       if (start_consistent()) {
         // the start may stay overconsistent (g > rhs): rhs(start) is its cost
@@ -355,7 +375,7 @@ class DStarLite {
   bool start_consistent() const noexcept {
     const double gs = g_[start_];
     const std::uint32_t at = heap_.slot(start_);
-    const double rs = at == IndexedHeap::kAbsent ? gs : heap_.value_at(at);
+    const double rs = at == Queue::kAbsent ? gs : heap_.value_at(at);
     if (rs > gs) return false;
     const Key top = heap_.top_key();
     if (top.k1 == kInfinity) return true;
@@ -389,7 +409,7 @@ class DStarLite {
   }
 
   void expand_top() noexcept {
-    const IndexedHeap::Entry top = heap_.top();
+    const typename Queue::Entry top = heap_.top();
     const std::uint32_t u = top.id;
     const double rhs_u = top.value;
     const Cell pu = graph_->point(u);
@@ -409,7 +429,7 @@ class DStarLite {
         const double candidate = c + gu;
         const std::uint32_t at = heap_.slot(p);
         const double gp = g_[p];
-        const double rhs_p = at == IndexedHeap::kAbsent ? gp : heap_.value_at(at);
+        const double rhs_p = at == Queue::kAbsent ? gp : heap_.value_at(at);
         if (!(candidate < rhs_p)) return;
         if (candidate == gp) {
           heap_.remove(p);  // consistent now
@@ -441,7 +461,7 @@ class DStarLite {
   const Graph* graph_ = nullptr;
   std::uint32_t states_ = 0;
   double* g_ = nullptr;
-  IndexedHeap heap_;
+  Queue heap_;
   double km_ = 0.0;
   double weight_ = 1.0;                   ///< heuristic weight of the current search
   double pending_weight_ = 1.0;           ///< the one the next restart() takes

@@ -67,6 +67,8 @@ inline Key decode(KeyBits b) noexcept {
              from_order_bits(static_cast<std::uint64_t>(b))};
 }
 inline bool less(KeyBits a, KeyBits b) noexcept { return a < b; }
+/// The k1 half, as order bits.
+inline std::uint64_t high_bits(KeyBits b) noexcept { return static_cast<std::uint64_t>(b >> 64U); }
 #else
 // 32-bit targets (Cortex-M): the same order on two 64-bit words.
 struct KeyBits {
@@ -78,6 +80,7 @@ inline Key decode(KeyBits b) noexcept { return Key{from_order_bits(b.hi), from_o
 inline bool less(KeyBits a, KeyBits b) noexcept {
   return (a.hi < b.hi) | ((a.hi == b.hi) & (a.lo < b.lo));
 }
+inline std::uint64_t high_bits(KeyBits b) noexcept { return b.hi; }
 #endif
 
 }  // namespace heap_detail
@@ -87,6 +90,8 @@ class IndexedHeap {
   static constexpr std::uint32_t kAbsent = 0xFFFFFFFFU;
   /// Children per node.
   static constexpr std::uint32_t kArity = 4;
+  /// The top is always the minimum: no settle() step (BucketQueue has one).
+  static constexpr bool kSettles = false;
 
   /// A queued element as the caller sees it (the heap stores it split up).
   struct Entry {
