@@ -22,6 +22,10 @@ class CellGraph {
   CellGraph(const GridType& grid, const Cost& cost) noexcept : grid_(&grid), cost_(&cost) {}
 
   static constexpr int kHeadings = 1;  ///< no heading in the state
+  /// D* Lite queues this graph's states in a BucketQueue (3D, length cost:
+  /// measured faster there, and slower in 2D and with the full cost;
+  /// docs/performance.md), others in an IndexedHeap.
+  static constexpr bool kBucketQueue = kDim == 3 && std::is_same_v<Cost, LengthCost<3>>;
   static constexpr std::uint64_t states_for(std::uint64_t cells) noexcept { return cells; }
   static constexpr int kNoHeading = kMoves;
 

@@ -67,14 +67,21 @@ struct SearchStats {
   std::uint64_t raise_units = 0;
 };
 
+namespace dstar_detail {
+template <class G, class = void>
+struct BucketQueued : std::false_type {};
+template <class G>
+struct BucketQueued<G, std::enable_if_t<G::kBucketQueue>> : std::true_type {};
+}  // namespace dstar_detail
+
 template <class Graph>
 class DStarLite {
  public:
-  /// The priority queue: the k1-bucketed one for 3D cell graphs, where it is
-  /// faster (its heap stays small and in cache); the plain heap elsewhere,
-  /// where the buckets cost more than they save (docs/performance.md).
-  using Queue =
-      std::conditional_t<Graph::kDims == 3 && Graph::kHeadings == 1, BucketQueue, IndexedHeap>;
+  /// The priority queue: BucketQueue where the graph asks for it
+  /// (Graph::kBucketQueue; CellGraph does in 3D plain mode, where it is
+  /// faster: its heap stays small and in cache), else IndexedHeap.
+  using Queue = std::conditional_t<dstar_detail::BucketQueued<Graph>::value, BucketQueue,
+                                   IndexedHeap>;
 
   static constexpr std::size_t bytes_required(std::uint32_t states,
                                               std::uint32_t queue_capacity) noexcept {
