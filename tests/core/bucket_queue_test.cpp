@@ -80,7 +80,7 @@ Key random_key(Rng& rng, double base, double scale) {
     const double fine = rng.chance(0.3) ? 0.0 : rng.uniform() / scale;  // same bucket, other k1
     return Key{base + step + fine, k2};
   }
-  if (kind < 65) return Key{base, k2};                                  // a k1 tie
+  if (kind < 65) return Key{base, k2};                                                  // a k1 tie
   if (kind < 80) return Key{base - static_cast<double>(rng.range(0, 50)) / scale, k2};  // below
   if (kind < 90) return Key{base + static_cast<double>(rng.range(256, 5000)) / scale, k2};
   if (kind < 94) return Key{-static_cast<double>(rng.range(0, 5)), k2};  // negative k1
@@ -144,8 +144,8 @@ void settle_in_slices(BucketQueue& q, Rng& rng) {
 // clear_odds: the chance of a clear() among the 2 % of operations that may clear
 void random_sequence(std::uint64_t seed, std::uint32_t ids, std::uint32_t capacity, int ops,
                      std::uint32_t scale, double clear_odds = 1.0) {
-  SCOPED_TRACE(testing::Message() << "seed " << seed << ", ids " << ids << ", capacity "
-                                  << capacity << ", scale " << scale);
+  SCOPED_TRACE(testing::Message() << "seed " << seed << ", ids " << ids << ", capacity " << capacity
+                                  << ", scale " << scale);
   QueueFixture fx(ids, capacity, scale);
   ASSERT_EQ(fx.status(), Status::kOk);
   BucketQueue& q = fx.queue();
@@ -204,7 +204,9 @@ void random_sequence(std::uint64_t seed, std::uint32_t ids, std::uint32_t capaci
     } else if (kind < 75) {  // settle in slices, then compare the top
       settle_in_slices(q, rng);
       settled = true;
-    } else if (kind < 98 || !rng.chance(clear_odds)) {  // pop the minimum (the planner's pop_top or top + remove)
+    } else if (kind < 98 ||
+               !rng.chance(
+                   clear_odds)) {  // pop the minimum (the planner's pop_top or top + remove)
       settle_in_slices(q, rng);
       if (!same(q, twin, ids, true, op)) return;
       if (twin.items.empty()) continue;
@@ -293,7 +295,7 @@ TEST(BucketQueue, FullRefusesNewIdsWithoutChange) {
   QueueFixture fx(10, 3, 64);
   ASSERT_EQ(fx.status(), Status::kOk);
   BucketQueue& q = fx.queue();
-  ASSERT_EQ(q.push_or_update(4, Key{3.0, 1.0}, 0.5), Status::kOk);  // the first one: heap
+  ASSERT_EQ(q.push_or_update(4, Key{3.0, 1.0}, 0.5), Status::kOk);   // the first one: heap
   ASSERT_EQ(q.push_or_update(1, Key{3.5, 1.0}, 0.25), Status::kOk);  // listed
   ASSERT_EQ(q.push_or_update(7, Key{1.0, 1.0}, 0.75), Status::kOk);  // below: heap
   EXPECT_EQ(q.push_or_update(2, Key{0.5, 0.0}, 1.0), Status::kCapacityExceeded);

@@ -64,7 +64,8 @@ class BucketQueue {
   static constexpr std::size_t bytes_required(std::uint32_t ids, std::uint32_t capacity) noexcept {
     return arena_bytes_for<std::uint32_t>(ids) +
            arena_bytes_for<heap_detail::KeyBits>(slots(capacity)) +
-           arena_bytes_for<Cold>(slots(capacity)) + arena_bytes_for<std::uint32_t>(list_cap(capacity)) +
+           arena_bytes_for<Cold>(slots(capacity)) +
+           arena_bytes_for<std::uint32_t>(list_cap(capacity)) +
            arena_bytes_for<std::uint32_t>(kBuckets);
   }
 
@@ -159,9 +160,7 @@ class BucketQueue {
   }
 
   /// Smallest key; {inf, inf} when empty. Settled queue. O(1).
-  [[nodiscard]] Key top_key() const noexcept {
-    return heap_detail::decode(key_[0]);
-  }
+  [[nodiscard]] Key top_key() const noexcept { return heap_detail::decode(key_[0]); }
   /// Whether the smallest key is below `k`; false when empty. Settled. O(1).
   [[nodiscard]] bool top_below(const Key& k) const noexcept {
     return heap_detail::less(key_[0], heap_detail::encode(k));
@@ -401,9 +400,7 @@ class BucketQueue {
     erase_listed(at);
     heap_push(k, c);
   }
-  void heap_push(heap_detail::KeyBits k, const Cold& c) noexcept {
-    sift_up(heap_size_++, k, c);
-  }
+  void heap_push(heap_detail::KeyBits k, const Cold& c) noexcept { sift_up(heap_size_++, k, c); }
 
   // The child with the smallest key (the lowest slot among ties) of the
   // node whose first child is `c`, without a branch (IndexedHeap).
@@ -467,11 +464,12 @@ class BucketQueue {
   std::uint32_t* pos_ = nullptr;
   heap_detail::KeyBits* key_ = nullptr;  ///< slots_ keys
   Cold* cold_ = nullptr;                 ///< payload, id and next link per slot
-  std::uint32_t* prev_ = nullptr;  ///< per list slot, top down: previous slot, or kHeadTag + ring slot
-  std::uint32_t* head_ = nullptr;        ///< first slot of each ring slot's list
-  std::uint64_t bits_[kWords] = {};      ///< ring slots whose list is not empty
+  std::uint32_t* prev_ =
+      nullptr;  ///< per list slot, top down: previous slot, or kHeadTag + ring slot
+  std::uint32_t* head_ = nullptr;    ///< first slot of each ring slot's list
+  std::uint64_t bits_[kWords] = {};  ///< ring slots whose list is not empty
   double scale_ = kDefaultBucketScale;
-  std::uint64_t cur_ = 0;  ///< bucket of the last settled top
+  std::uint64_t cur_ = 0;          ///< bucket of the last settled top
   std::uint64_t first_ = kNoList;  ///< <= the lowest listed bucket (kNoList: none)
   std::uint64_t limit_ = ~0ULL;    ///< order bits of first_'s lowest k1
   std::uint32_t ids_ = 0;

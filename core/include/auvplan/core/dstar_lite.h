@@ -21,8 +21,8 @@
 #include <type_traits>
 
 #include "auvplan/core/arena.h"
-#include "auvplan/core/geometry.h"
 #include "auvplan/core/bucket_queue.h"
+#include "auvplan/core/geometry.h"
 #include "auvplan/core/indexed_heap.h"
 #include "auvplan/core/status.h"
 
@@ -80,8 +80,8 @@ class DStarLite {
   /// The priority queue: BucketQueue where the graph asks for it
   /// (Graph::kBucketQueue; CellGraph does in 3D plain mode, where it is
   /// faster: its heap stays small and in cache), else IndexedHeap.
-  using Queue = std::conditional_t<dstar_detail::BucketQueued<Graph>::value, BucketQueue,
-                                   IndexedHeap>;
+  using Queue =
+      std::conditional_t<dstar_detail::BucketQueued<Graph>::value, BucketQueue, IndexedHeap>;
 
   static constexpr std::size_t bytes_required(std::uint32_t states,
                                               std::uint32_t queue_capacity) noexcept {
