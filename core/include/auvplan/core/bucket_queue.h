@@ -110,7 +110,7 @@ class BucketQueue {
     return Status::kOk;
   }
 
-  /// Empties the queue. O(size + kBuckets).
+  /// Empties the queue. O(size).
   void clear() noexcept {
     while (!empty()) pop_back();
   }

@@ -491,7 +491,8 @@ class GridPlanner {
   /// restart's clearing, expansions, path extraction. Unit costs (one unit
   /// = one expansion, kDegree relaxations): re-deriving one state 1;
   /// extracting one path cell 1; one queue pop or dirty-queue entry
-  /// 1/kDegree; clearing 16 kDegree states 1; one field-repair unit
+  /// 1/kDegree; moving one queue entry from a bucket list into the heap
+  /// (3D plain, BucketQueue::settle) 1/32; clearing 16 kDegree states 1; one field-repair unit
   /// kFieldReadsPerUnit/kMoves. stats().search.last_step_work
   /// never exceeds `max_expansions`. O(max_expansions * degree * log queue).
   /// kOk: the path is consistent and path() holds it; kInProgress: call
