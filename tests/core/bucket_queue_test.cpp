@@ -22,7 +22,7 @@
 #include <auvplan/core/arena.h>
 #include <auvplan/core/bucket_queue.h>
 
-namespace {
+namespace bucket_queue_test {
 
 using auvplan::Arena;
 using auvplan::BucketQueue;
@@ -333,4 +333,4 @@ TEST(BucketQueue, InitErrors) {
   }
 }
 
-}  // namespace
+}  // namespace bucket_queue_test
