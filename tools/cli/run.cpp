@@ -17,6 +17,12 @@
 #include "auvplan/core/waypoints.h"
 #include "sonar.h"
 
+#if defined(__clang__)
+#define AUVPLAN_PROFILE_POINT __attribute__((noinline))
+#else
+#define AUVPLAN_PROFILE_POINT __attribute__((noipa))
+#endif
+
 namespace auvplan::cli {
 
 const char* run_status_name(RunStatus s) noexcept {
@@ -74,7 +80,10 @@ class Runner {
       memory_[k].assign(bytes, 0);
       Arena arena(memory_[k].data(), memory_[k].size());
       planners_[k] = std::make_unique<Planner>();
-      if (!core_ok(r, planners_[k]->init(arena, cfg, s_.params), "init"))
+      // the baseline plans from scratch: it has no last path to reuse
+      PlannerConfig own = cfg;
+      own.reuse_path_suffix = k == 0;
+      if (!core_ok(r, planners_[k]->init(arena, own, s_.params), "init"))
         return r.status != RunStatus::kCapacityExceeded;
     }
     planner_ = planners_[0].get();
@@ -251,11 +260,33 @@ class Runner {
     return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
   }
 
-  Status timed_plan(Planner& p, std::uint64_t& expansions, std::int64_t& micros) {
+  // The planning calls of each planner under their own names, so that a
+  // profile can collect one of them (valgrind --tool=callgrind
+  // --collect-atstart=no --toggle-collect='*incremental_calls*').
+  // (noipa: GCC would otherwise fold the two identical bodies into one.)
+  template <class F>
+  AUVPLAN_PROFILE_POINT static Status incremental_calls(F&& f) {
+    return f();
+  }
+  template <class F>
+  AUVPLAN_PROFILE_POINT static Status baseline_calls(F&& f) {
+    return f();
+  }
+  template <class F>
+  Status on_own_planner(const Planner& p, F&& f) {
+    return &p == baseline_ ? baseline_calls(f) : incremental_calls(f);
+  }
+
+  // plan() (after restart() when `fresh`), in one CPU-time interval.
+  Status timed_plan(Planner& p, std::uint64_t& expansions, std::int64_t& micros,
+                    bool fresh = false) {
     const std::uint64_t before = p.stats().search.expansions;
     const std::int64_t c0 = cpu_nanos();
     const auto t0 = Clock::now();
-    const Status st = p.plan();
+    const Status st = on_own_planner(p, [&p, fresh] {
+      if (fresh) p.restart();
+      return p.plan();
+    });
     micros = micros_since(t0);
     cpu_[&p == baseline_ ? 1 : 0] += cpu_nanos() - c0;
     expansions = p.stats().search.expansions - before;
@@ -267,12 +298,9 @@ class Runner {
   void account(RunResult& r, std::uint64_t expansions) {
     if (baseline_ == nullptr) return;
     r.totals.expansions += expansions;
-    const std::int64_t c0 = cpu_nanos();
-    baseline_->restart();
-    cpu_[1] += cpu_nanos() - c0;
     std::uint64_t be = 0;
     std::int64_t bm = 0;
-    (void)timed_plan(*baseline_, be, bm);
+    (void)timed_plan(*baseline_, be, bm, true);
     r.totals.baseline_expansions += be;
     r.totals.micros = cpu_[0] / 1000;
     r.totals.baseline_micros = cpu_[1] / 1000;
@@ -356,10 +384,15 @@ class Runner {
     for (int k = 0; k < 2; ++k) {
       Planner* p = k == 0 ? planner_ : baseline_;
       const std::int64_t c0 = cpu_nanos();
-      for (const Cell& q : changes_) {
-        if (!core_ok(r, p->set_blocked(q, truth_[local(q)] != 0U), "sensor")) return -1;
-      }
+      const Status told = on_own_planner(*p, [&] {
+        for (const Cell& q : changes_) {
+          const Status st = p->set_blocked(q, truth_[local(q)] != 0U);
+          if (st != Status::kOk) return st;
+        }
+        return Status::kOk;
+      });
       cpu_[k] += cpu_nanos() - c0;
+      if (!core_ok(r, told, "sensor")) return -1;
     }
     changes_.clear();
     return learned;

@@ -71,6 +71,29 @@ class CellGraph {
     }
   }
 
+  /// for_each_successor among the neighbours t with keep(t) only: keep is
+  /// asked first, for every neighbour, so the occupancy words and the edge
+  /// costs of the others are never read (re-derivation and path extraction
+  /// skip the successors with g = inf). The same successors, costs and
+  /// order as for_each_successor, less those not kept. O(kMoves).
+  template <class K, class F>
+  void for_each_successor_if(std::uint32_t s, K&& keep, F&& f) const {
+    if (grid_->blocked(s)) return;  // also every border cell: neighbours in range below
+    std::uint32_t wanted = 0;
+    for (int d = 0; d < kMoves; ++d) {
+      if (keep(grid_->neighbour(s, d))) wanted |= 1U << static_cast<unsigned>(d);
+    }
+    if (wanted == 0U) return;
+    std::uint32_t moves = grid_->allowed_moves(grid_->neighbourhood(s)) & wanted;
+    while (moves != 0U) {  // ascending d, as for_each_successor
+      const int d = __builtin_ctz(moves);
+      moves &= moves - 1U;
+      const std::uint32_t t = grid_->neighbour(s, d);
+      const double c = edge(s, t, d);
+      if (c < kInfinity) f(t, c, d);
+    }
+  }
+
   template <class F>
   void for_each_predecessor(std::uint32_t t, F&& f) const {
     if (grid_->blocked(t)) return;

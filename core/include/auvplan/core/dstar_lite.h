@@ -181,6 +181,12 @@ class DStarLite {
   /// Whether the last run() stopped at the raise limit. O(1).
   [[nodiscard]] bool raise_limited() const noexcept { return raise_limited_; }
 
+  /// From now on, expansions set bit s of `marks` (s >> 6 word, s & 63 bit)
+  /// for every state s whose g they change (one OR per expansion); the
+  /// caller clears them. A restart's reset changes every g without marking.
+  /// nullptr (the default): no marks. O(1).
+  void set_change_marks(std::uint64_t* marks) noexcept { marks_ = marks; }
+
   /// Whether a restart's reset is still pending.
   [[nodiscard]] bool resetting() const noexcept { return resetting_; }
   /// Whether the queue has refused an insertion since the last restart().
@@ -394,13 +400,42 @@ class DStarLite {
     return top.k1 > ks.k1 + slack;
   }
 
+  // min over successors t of c(s,t) + g(t): only those with a finite g can
+  // contribute, so a graph with for_each_successor_if reads no occupancy
+  // and no edge cost for the others (most re-derived states after a
+  // discovery lie outside the searched region: all their successors are
+  // at inf). The same value either way.
   double best_through_successors(std::uint32_t s) const noexcept {
     double best = kInfinity;
-    graph_->for_each_successor(s, [&](std::uint32_t t, double c, int /*move*/) {
+    for_each_finite_successor(s, [&](std::uint32_t t, double c, int /*move*/) {
       const double total = c + g_[t];
       if (total < best) best = total;
     });
     return best;
+  }
+
+ public:
+  /// Calls f(t, c(s,t), move) for the successors t of s with g(t) < inf, in
+  /// the graph's order. O(degree); with a graph that has
+  /// for_each_successor_if, no edge cost is computed for the others.
+  template <class F>
+  void for_each_finite_successor(std::uint32_t s, F&& f) const {
+    if (resetting_) return;
+    successors_if(
+        *graph_, s, [this](std::uint32_t t) { return g_[t] != kInfinity; }, f, 0);
+  }
+
+ private:
+  template <class G, class K, class F>
+  static auto successors_if(const G& g, std::uint32_t s, K&& keep, F&& f, int)
+      -> decltype(g.for_each_successor_if(s, keep, f), void()) {
+    g.for_each_successor_if(s, keep, f);
+  }
+  template <class G, class K, class F>
+  static void successors_if(const G& g, std::uint32_t s, K&& keep, F&& f, long) {
+    g.for_each_successor(s, [&](std::uint32_t t, double c, int move) {
+      if (keep(t)) f(t, c, move);
+    });
   }
 
   // UpdateVertex with the new rhs: queued iff inconsistent.
@@ -413,6 +448,10 @@ class DStarLite {
     } else {
       heap_.remove(s);
     }
+  }
+
+  void mark_changed(std::uint32_t s) noexcept {
+    if (marks_ != nullptr) marks_[s >> 6U] |= 1ULL << (s & 63U);
   }
 
   void expand_top() noexcept {
@@ -429,6 +468,7 @@ class DStarLite {
       // overconsistent: settle u and offer it to its predecessors. One slot
       // lookup per predecessor serves both the rhs read and the update.
       g_[u] = rhs_u;
+      mark_changed(u);
       heap_.pop_top();
       const double gu = rhs_u;
       graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
@@ -453,6 +493,7 @@ class DStarLite {
     // underconsistent: raise u, and re-derive every rhs that went through it
     const double g_old = g_[u];
     g_[u] = kInfinity;
+    mark_changed(u);
     ++stats_.raise_units;
     if (!graph_->is_goal(u)) {
       set_rhs(u, best_through_successors(u));
@@ -468,6 +509,7 @@ class DStarLite {
   const Graph* graph_ = nullptr;
   std::uint32_t states_ = 0;
   double* g_ = nullptr;
+  std::uint64_t* marks_ = nullptr;  ///< see set_change_marks()
   Queue heap_;
   double km_ = 0.0;
   double weight_ = 1.0;                   ///< heuristic weight of the current search

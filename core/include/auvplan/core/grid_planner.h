@@ -72,6 +72,12 @@ struct PlannerConfig {
   /// costs do not depend on it. init() refuses a negative or non-finite
   /// value with kInvalidArgument.
   double replan_restart_ratio = 0.0;
+  /// Plain mode without steering cost: a replan's path extraction reuses
+  /// the part of the last path whose choices cannot have changed (no g and
+  /// no edge of their neighbourhood changed since) instead of extracting it
+  /// again; the path is the same either way. false extracts every cell
+  /// (a from-scratch baseline has nothing to reuse).
+  bool reuse_path_suffix = true;
 };
 
 /// How GridPlanner::sizing() picks the queue and path capacities.
@@ -177,6 +183,10 @@ class GridPlanner {
     /// <= path_capacity, and equal to it when a path did not fit. O(1) per
     /// extracted cell.
     std::uint32_t path_peak = 0;
+    /// Path cells extracted afresh (one unit each) and copied from the last
+    /// path (PlannerConfig::reuse_path_suffix), since init.
+    std::uint64_t path_extracted = 0;
+    std::uint64_t path_reused = 0;
   };
 
   /// A configuration and its arena size.
@@ -246,7 +256,7 @@ class GridPlanner {
     return GridType::bytes_required(cfg.dims) + Cost::bytes_required(cfg.dims, params) +
            Search::bytes_required(states_for(cfg), queue_capacity_for(cfg)) +
            2U * arena_bytes_for<std::uint32_t>(path_capacity_for(cfg)) +
-           arena_bytes_for<std::uint64_t>(dirty_words_for(cfg)) +
+           arena_bytes_for<std::uint64_t>(dirty_words_for(cfg)) * (kLattice ? 1U : 2U) +
            arena_bytes_for<std::uint32_t>(dirty_capacity_for(cfg));
   }
 
@@ -283,10 +293,22 @@ class GridPlanner {
     dirty_ = arena.take<std::uint64_t>(dirty_words_);
     ring_cap_ = dirty_capacity_for(cfg);
     ring_ = arena.take<std::uint32_t>(ring_cap_);
-    if (path_ == nullptr || back_ == nullptr || dirty_ == nullptr || ring_ == nullptr) {
+    if constexpr (!kLattice) touched_ = arena.take<std::uint64_t>(dirty_words_);
+    if (path_ == nullptr || back_ == nullptr || dirty_ == nullptr || ring_ == nullptr ||
+        (!kLattice && touched_ == nullptr)) {
       return Status::kCapacityExceeded;
     }
     for (std::uint32_t i = 0; i < dirty_words_; ++i) dirty_[i] = 0;
+    if constexpr (!kLattice) {
+      for (std::uint32_t i = 0; i < dirty_words_; ++i) touched_[i] = 0;
+      row_ = grid_.index(Cell{0, 1, 0}) - grid_.index(Cell{0, 0, 0});
+      plane_ = kDim == 3 ? grid_.index(Cell{0, 0, 1}) - grid_.index(Cell{0, 0, 0}) : 0U;
+    }
+    reuse_ = !kLattice && cfg.reuse_path_suffix;
+    search_.set_change_marks(reuse_ ? touched_ : nullptr);
+    reuse_valid_ = false;
+    clear_next_ = 0;
+    clear_end_ = 0;
     ring_head_ = 0;
     ring_size_ = 0;
     sweep_ = false;
@@ -475,6 +497,7 @@ class GridPlanner {
     all_ = false;
     invalidate_path();
     failed_ = false;
+    reuse_valid_ = false;  // the reset changes every g without marks
     if (has_goal_ && has_start_) {
       search_.restart(start_);  // also lifts the raise limit
       live_ = true;
@@ -622,6 +645,7 @@ class GridPlanner {
     return true;
   }
   void begin_cell(std::uint32_t i) noexcept {
+    if (reuse_) touch(i);  // its edges may have changed
     cur_cell_ = i;
     cur_h_ = 0;
     cur_active_ = true;
@@ -694,6 +718,7 @@ class GridPlanner {
   }
 
   Status run_step(Work& w, std::uint32_t& expansions) noexcept {
+    if (!continue_clear(w)) return Status::kInProgress;
     if (!apply_changes(w)) return Status::kInProgress;
     if (!continue_heuristic(w)) return Status::kInProgress;
     if (!has_goal_ || !has_start_) return Status::kInvalidArgument;
@@ -730,10 +755,7 @@ class GridPlanner {
         if (st == Status::kOk || st == Status::kNoPath) arm_repair_limit();
         if (st != Status::kOk) return st;
         consistent_once_ = true;
-        ext_active_ = true;
-        ext_n_ = 0;
-        ext_s_ = start_;
-        ext_heading_ = kLattice ? graph_.heading_of(start_) : start_heading_plain_;
+        begin_extract();
       }
       Status out = Status::kOk;
       if (!continue_extract(w, out)) return Status::kInProgress;
@@ -793,30 +815,134 @@ class GridPlanner {
                                                                 : now + units);
   }
 
+  // Path extraction, with suffix reuse (PlannerConfig::reuse_path_suffix).
+  //
+  // touched_ holds a bit per cell, set when the search changes the cell's g
+  // (DStarLite::set_change_marks) and when the cell is re-derived after a
+  // change (its edges may differ). Invariant while reuse_valid_: when a
+  // path is published, every bit within one cell of it is clear (the
+  // cells extracted afresh have theirs cleared by continue_clear() at the
+  // start of the next step, before anything can set a bit again; the
+  // reused ones were checked clear). So a path cell whose 3x3(x3) block is
+  // still clear has the same successors, edge costs and successor g as
+  // when it was chosen: next_on_path() would choose the same next cell.
+  // A new extraction first walks the last path back from the goal while
+  // the blocks are clear (valid_from_), then extracts from the start; once
+  // it reaches a cell of that clean suffix it copies the rest.
+
+  void begin_extract() noexcept {
+    ext_active_ = true;
+    ext_n_ = 0;
+    ext_s_ = start_;
+    ext_heading_ = kLattice ? graph_.heading_of(start_) : start_heading_plain_;
+    ext_fresh_ = 0;
+    ext_copy_ = 0;
+    const std::uint32_t n = stats_.path_length;
+    ext_reuse_ = reuse_ && !cost_.has_turn_cost();
+    ext_checking_ = ext_reuse_ && reuse_valid_ && n >= 2U;
+    valid_from_ = ext_checking_ ? n - 1U : n;
+  }
+
+  // The walk back over the last path: one bit-block test per cell, kSmall.
+  bool continue_check(Work& w) noexcept {
+    while (ext_checking_) {
+      if (valid_from_ == 0U) {
+        ext_checking_ = false;
+        break;
+      }
+      if (!w.afford(kSmall)) return false;
+      w.charge(kSmall);
+      if (touched_near(path_[valid_from_ - 1U])) {
+        ext_checking_ = false;
+        break;
+      }
+      --valid_from_;
+    }
+    return true;
+  }
+
+  // The index j >= valid_from_ (before the goal) with path_[j] == s, found
+  // by its g (it falls along a path; a miss only costs the reuse), or n.
+  std::uint32_t find_in_suffix(std::uint32_t s) const noexcept {
+    const std::uint32_t n = stats_.path_length;
+    if (valid_from_ + 1U >= n) return n;
+    std::uint32_t lo = valid_from_;
+    std::uint32_t hi = n - 2U;
+    if (path_[lo] == s) return lo;
+    const double gs = search_.g(s);
+    if (gs == kInfinity) return n;
+    // first index in [lo, hi] whose g is <= g(s)
+    while (lo < hi) {
+      const std::uint32_t mid = lo + (hi - lo) / 2U;
+      if (search_.g(path_[mid]) > gs) {
+        lo = mid + 1U;
+      } else {
+        hi = mid;
+      }
+    }
+    return path_[lo] == s ? lo : n;
+  }
+
   // Follows argmin c(s,t) + g(t) from the start (in greedy steering mode,
   // argmin c + g + T among successors with a smaller g, the paper's eq. 6;
-  // the g condition rules out cycles), one unit per cell, into the back
-  // buffer; the buffers swap when the goal is reached, so a path that does
-  // not fit leaves the previous one intact. Bounded by the path capacity,
-  // so a broken state can never loop forever. False: budget ran out.
+  // the g condition rules out cycles), one unit per cell (plus kSmall for
+  // the suffix lookup), into the back buffer; a reused suffix is copied at
+  // kSmall per cell. The buffers swap when the goal is reached, so a path
+  // that does not fit leaves the previous one intact. Bounded by the path
+  // capacity, so a broken state can never loop forever. False: budget ran
+  // out.
   bool continue_extract(Work& w, Status& out) noexcept {
+    if (!continue_check(w)) return false;
     const std::uint32_t cap = stats_.path_capacity;
     for (;;) {
+      if (ext_copy_ != 0U) {
+        // copying path_[ext_copy_ ..] (the clean suffix), as many as affordable
+        const std::uint32_t n = stats_.path_length;
+        while (ext_copy_ < n) {
+          if (ext_n_ == cap) {
+            out = Status::kCapacityExceeded;
+            return true;
+          }
+          std::uint64_t k = w.left / kSmall;
+          if (k == 0U) return false;
+          const std::uint32_t room = cap - ext_n_;
+          const std::uint32_t left = n - ext_copy_;
+          if (k > room) k = room;
+          if (k > left) k = left;
+          const auto m = static_cast<std::uint32_t>(k);
+          w.charge(k * kSmall);
+          for (std::uint32_t i = 0; i < m; ++i) back_[ext_n_ + i] = path_[ext_copy_ + i];
+          ext_n_ += m;
+          ext_copy_ += m;
+          stats_.path_reused += m;
+          if (ext_n_ > stats_.path_peak) stats_.path_peak = ext_n_;
+        }
+        publish();
+        out = Status::kOk;
+        return true;
+      }
       if (ext_n_ == cap) {
         out = Status::kCapacityExceeded;
         return true;
       }
-      if (!w.afford(kUnit)) return false;
-      w.charge(kUnit);
+      const std::uint64_t cost = valid_from_ < stats_.path_length ? kUnit + kSmall : kUnit;
+      if (!w.afford(cost)) return false;
+      w.charge(cost);
       back_[ext_n_++] = ext_s_;
+      ++ext_fresh_;
+      ++stats_.path_extracted;
       if (ext_n_ > stats_.path_peak) stats_.path_peak = ext_n_;
       if (graph_.is_goal(ext_s_)) {
-        std::uint32_t* t = path_;
-        path_ = back_;
-        back_ = t;
-        stats_.path_length = ext_n_;
+        publish();
         out = Status::kOk;
         return true;
+      }
+      if (valid_from_ < stats_.path_length) {
+        const std::uint32_t j = find_in_suffix(ext_s_);
+        if (j < stats_.path_length) {
+          ext_copy_ = j + 1U;  // path_[j] is ext_s_, already stored
+          continue;
+        }
       }
       int move = 0;
       const std::uint32_t next = next_on_path(ext_s_, ext_heading_, move);
@@ -826,6 +952,70 @@ class GridPlanner {
       }
       ext_s_ = next;
       ext_heading_ = move;
+    }
+  }
+
+  // The back buffer becomes the path; the blocks around its cells extracted
+  // afresh are cleared by the next step (continue_clear), which restores
+  // the invariant above.
+  void publish() noexcept {
+    std::uint32_t* t = path_;
+    path_ = back_;
+    back_ = t;
+    stats_.path_length = ext_n_;
+    reuse_valid_ = ext_reuse_;
+    clear_next_ = 0;
+    clear_end_ = ext_reuse_ ? ext_fresh_ : 0U;
+  }
+
+  // Clears the touched_ blocks of path_[clear_next_ .. clear_end_), kSmall
+  // per cell. Runs first in every step, so no bit set after the publish is
+  // lost (set_box and the like only queue work; bits are set in step()).
+  bool continue_clear(Work& w) noexcept {
+    while (clear_next_ < clear_end_) {
+      if (!w.afford(kSmall)) return false;
+      w.charge(kSmall);
+      clear_near(path_[clear_next_++]);
+    }
+    return true;
+  }
+
+  void touch(std::uint32_t i) noexcept { touched_[i >> 6U] |= 1ULL << (i & 63U); }
+  // The bits of touched_ for cells b, b + 1, b + 2 (one row of a block).
+  std::uint64_t row_bits(std::uint32_t b) const noexcept {
+    const std::uint32_t o = b & 63U;
+    std::uint64_t v = touched_[b >> 6U] >> o;
+    if (o > 61U) v |= touched_[(b >> 6U) + 1U] << (64U - o);
+    return v & 7U;
+  }
+  void clear_row(std::uint32_t b) noexcept {
+    const std::uint32_t o = b & 63U;
+    touched_[b >> 6U] &= ~(7ULL << o);
+    if (o > 61U) touched_[(b >> 6U) + 1U] &= ~(7ULL >> (64U - o));
+  }
+  // Whether a bit is set within one cell of free cell i (never a border
+  // cell: its block lies inside the storage). O(3^(dim-1)) word reads.
+  bool touched_near(std::uint32_t i) const noexcept {
+    const std::uint32_t b = i - row_ - 1U;
+    if constexpr (kDim == 2) {
+      return (row_bits(b) | row_bits(b + row_) | row_bits(b + 2U * row_)) != 0U;
+    } else {
+      std::uint64_t any = 0;
+      for (std::uint32_t z = 0; z < 3U; ++z) {
+        const std::uint32_t r = b + z * plane_ - plane_;
+        any |= row_bits(r) | row_bits(r + row_) | row_bits(r + 2U * row_);
+      }
+      return any != 0U;
+    }
+  }
+  void clear_near(std::uint32_t i) noexcept {
+    const std::uint32_t b = i - row_ - 1U;
+    const std::uint32_t layers = kDim == 2 ? 1U : 3U;
+    for (std::uint32_t z = 0; z < layers; ++z) {
+      const std::uint32_t r = kDim == 2 ? b : b + z * plane_ - plane_;
+      clear_row(r);
+      clear_row(r + row_);
+      clear_row(r + 2U * row_);
     }
   }
 
@@ -877,6 +1067,19 @@ class GridPlanner {
   std::uint32_t ext_n_ = 0;
   std::uint32_t ext_s_ = 0;
   int ext_heading_ = kNoHeading;
+  // suffix reuse (begin_extract() has the invariant)
+  std::uint64_t* touched_ = nullptr;  ///< plain mode: a bit per cell
+  std::uint32_t row_ = 0;             ///< storage index step of one row
+  std::uint32_t plane_ = 0;           ///< and of one layer (3D)
+  bool reuse_ = false;                ///< PlannerConfig::reuse_path_suffix, plain mode
+  bool reuse_valid_ = false;          ///< path_ and touched_ satisfy the invariant
+  bool ext_reuse_ = false;            ///< this extraction keeps it
+  bool ext_checking_ = false;         ///< walking the last path back
+  std::uint32_t valid_from_ = 0;      ///< path_[valid_from_ ..] has clean blocks
+  std::uint32_t ext_fresh_ = 0;       ///< cells extracted afresh so far
+  std::uint32_t ext_copy_ = 0;        ///< next path_ index to copy, 0: not copying
+  std::uint32_t clear_next_ = 0;      ///< continue_clear(): path_[next, end)
+  std::uint32_t clear_end_ = 0;
   // re-derivation queue: dirty bit per cell, FIFO of cells, sweep on overflow
   std::uint64_t* dirty_ = nullptr;
   std::uint32_t dirty_words_ = 0;

@@ -72,6 +72,31 @@ class LatticeGraph {
     }
   }
 
+  /// for_each_successor among the successor states t with keep(t) only
+  /// (asked first, so the others' occupancy and edge costs are never read;
+  /// see CellGraph). Same successors, costs and order, less those not kept.
+  /// O(kMoves).
+  template <class K, class F>
+  void for_each_successor_if(std::uint32_t s, K&& keep, F&& f) const {
+    const std::uint32_t cell = cell_of(s);
+    const int h = heading_of(s);
+    if (grid_->blocked(cell)) return;
+    std::uint32_t wanted = 0;
+    for (int d = 0; d < kMoves; ++d) {
+      if (keep(state(grid_->neighbour(cell, d), d))) wanted |= 1U << static_cast<unsigned>(d);
+    }
+    if (wanted == 0U) return;
+    const std::uint32_t nb = grid_->neighbourhood(cell);
+    while (wanted != 0U) {  // ascending d, as for_each_successor
+      const int d = __builtin_ctz(wanted);
+      wanted &= wanted - 1U;
+      if ((nb & grid_->box_mask(d)) != 0U) continue;
+      const std::uint32_t next = grid_->neighbour(cell, d);
+      const double c = cost_->edge(cell, next, d);
+      if (c < kInfinity) f(state(next, d), c + cost_->turn(h, d), d);
+    }
+  }
+
   template <class F>
   void for_each_predecessor(std::uint32_t t, F&& f) const {
     const int d = heading_of(t);
