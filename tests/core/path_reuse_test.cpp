@@ -67,6 +67,21 @@ class ReuseRun {
       for (int y = 0; y < dims_.height; ++y)
         for (int x = 0; x < dims_.width; ++x)
           if (rng_.chance(density)) block(Cell{x, y, z}, true);
+    // walls with gaps make detours; opening and closing the gaps far from
+    // the path moves it (g falls or rises there without any change near it)
+    const int walls = rng_.range(0, 4);
+    for (int k = 0; k < walls; ++k) {
+      const bool across = rng_.chance(0.5);
+      const int len = across ? dims_.width : dims_.height;
+      const int at = across ? rng_.range(1, dims_.height - 2) : rng_.range(1, dims_.width - 2);
+      for (int t = rng_.range(0, len / 4); t < len - rng_.range(0, len / 4); ++t) {
+        for (int z = 0; z < dims_.depth; ++z) {
+          const Cell c = across ? Cell{t, at, z} : Cell{at, t, z};
+          block(c, true);
+          wall_.push_back(c);
+        }
+      }
+    }
     start_ = random_cell();
     goal_ = random_cell();
     block(start_, false);
@@ -81,7 +96,7 @@ class ReuseRun {
     for (int round = 0; round < 40; ++round) {
       std::ostringstream what;
       what << "round " << round;
-      const int kind = rng_.range(0, 9);
+      const int kind = rng_.range(0, 11);
       if (kind <= 5) {
         // move one cell along the path, then discover cells around it
         if (a_.planner->path_size() >= 2U) {
@@ -104,6 +119,17 @@ class ReuseRun {
         for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(c, e, blocked);
         for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(start_, start_, false);
         for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(goal_, goal_, false);
+      } else if (kind >= 10) {
+        // open or close a gap in a wall
+        if (!wall_.empty()) {
+          const Cell c = wall_[static_cast<std::size_t>(
+              rng_.range(0, static_cast<int>(wall_.size()) - 1))];
+          const Cell e{c.x + 1, c.y + 1, kDim == 3 ? c.z + 1 : 0};
+          const bool blocked = rng_.chance(0.5);
+          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(c, e, blocked);
+          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(start_, start_, false);
+          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(goal_, goal_, false);
+        }
       } else if (kind == 8) {
         start_ = random_cell();  // a jump
         block(start_, false);
@@ -188,6 +214,7 @@ class ReuseRun {
   Owned<P> b_;
   Cell start_{};
   Cell goal_{};
+  std::vector<Cell> wall_;
 };
 
 template <int kDim, class Cost>

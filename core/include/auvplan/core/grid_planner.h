@@ -301,8 +301,9 @@ class GridPlanner {
     for (std::uint32_t i = 0; i < dirty_words_; ++i) dirty_[i] = 0;
     if constexpr (!kLattice) {
       for (std::uint32_t i = 0; i < dirty_words_; ++i) touched_[i] = 0;
-      row_ = grid_.index(Cell{0, 1, 0}) - grid_.index(Cell{0, 0, 0});
-      plane_ = kDim == 3 ? grid_.index(Cell{0, 0, 1}) - grid_.index(Cell{0, 0, 0}) : 0U;
+      // the padded grid's row and layer strides (Grid: one border cell per side)
+      row_ = static_cast<std::uint32_t>(cfg.dims.width) + 2U;
+      plane_ = kDim == 3 ? row_ * (static_cast<std::uint32_t>(cfg.dims.height) + 2U) : 0U;
     }
     reuse_ = !kLattice && cfg.reuse_path_suffix;
     search_.set_change_marks(reuse_ ? touched_ : nullptr);
@@ -718,7 +719,9 @@ class GridPlanner {
   }
 
   Status run_step(Work& w, std::uint32_t& expansions) noexcept {
-    if (!continue_clear(w)) return Status::kInProgress;
+    // the clearing must precede anything that sets a touched_ bit (re-
+    // derivation, expansions); a current path with nothing queued needs none
+    if ((!path_current_ || changes_pending()) && !continue_clear(w)) return Status::kInProgress;
     if (!apply_changes(w)) return Status::kInProgress;
     if (!continue_heuristic(w)) return Status::kInProgress;
     if (!has_goal_ || !has_start_) return Status::kInvalidArgument;
@@ -885,9 +888,9 @@ class GridPlanner {
 
   // Follows argmin c(s,t) + g(t) from the start (in greedy steering mode,
   // argmin c + g + T among successors with a smaller g, the paper's eq. 6;
-  // the g condition rules out cycles), one unit per cell (plus kSmall for
-  // the suffix lookup), into the back buffer; a reused suffix is copied at
-  // kSmall per cell. The buffers swap when the goal is reached, so a path
+  // the g condition rules out cycles), one unit per cell (its suffix
+  // lookup, at most log2(path) + 2 g reads, included), into the back
+  // buffer; a reused suffix is copied at kSmall per cell. The buffers swap when the goal is reached, so a path
   // that does not fit leaves the previous one intact. Bounded by the path
   // capacity, so a broken state can never loop forever. False: budget ran
   // out.
@@ -925,9 +928,8 @@ class GridPlanner {
         out = Status::kCapacityExceeded;
         return true;
       }
-      const std::uint64_t cost = valid_from_ < stats_.path_length ? kUnit + kSmall : kUnit;
-      if (!w.afford(cost)) return false;
-      w.charge(cost);
+      if (!w.afford(kUnit)) return false;
+      w.charge(kUnit);
       back_[ext_n_++] = ext_s_;
       ++ext_fresh_;
       ++stats_.path_extracted;
