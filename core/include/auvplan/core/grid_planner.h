@@ -510,13 +510,16 @@ class GridPlanner {
   }
 
   /// Runs at most `max_expansions` expansion-equivalents of work, in this
-  /// order: distance-field repair, re-deriving queued vertices, a new
-  /// heuristic's build (Cost::build_heuristic, one unit each), a pending
-  /// restart's clearing, expansions, path extraction. Unit costs (one unit
-  /// = one expansion, kDegree relaxations): re-deriving one state 1;
-  /// extracting one path cell 1; one queue pop or dirty-queue entry
-  /// 1/kDegree; moving one queue entry from a bucket list into the heap
-  /// (3D plain, BucketQueue::settle) 1/32; clearing 16 kDegree states 1; one field-repair unit
+  /// order: the change-bit clearing around the last published path's fresh
+  /// cells (suffix reuse, 1/kDegree per cell), distance-field repair,
+  /// re-deriving queued vertices, a new heuristic's build
+  /// (Cost::build_heuristic, one unit each), a pending restart's clearing,
+  /// expansions, path extraction. Unit costs (one unit = one expansion,
+  /// kDegree relaxations): re-deriving one state 1; extracting one path
+  /// cell 1 (checking or copying a reused one 1/kDegree); one queue pop or
+  /// dirty-queue entry 1/kDegree; moving one queue entry from a bucket list
+  /// into the heap (3D plain, BucketQueue::settle) 1/32; clearing 16
+  /// kDegree states 1; one field-repair unit
   /// kFieldReadsPerUnit/kMoves. stats().search.last_step_work
   /// never exceeds `max_expansions`. O(max_expansions * degree * log queue).
   /// kOk: the path is consistent and path() holds it; kInProgress: call
@@ -890,8 +893,8 @@ class GridPlanner {
   // argmin c + g + T among successors with a smaller g, the paper's eq. 6;
   // the g condition rules out cycles), one unit per cell (its suffix
   // lookup, at most log2(path) + 2 g reads, included), into the back
-  // buffer; a reused suffix is copied at kSmall per cell. The buffers swap when the goal is reached, so a path
-  // that does not fit leaves the previous one intact. Bounded by the path
+  // buffer; a reused suffix is copied at kSmall per cell. The buffers swap when the goal is
+  // reached, so a path that does not fit leaves the previous one intact. Bounded by the path
   // capacity, so a broken state can never loop forever. False: budget ran
   // out.
   bool continue_extract(Work& w, Status& out) noexcept {
