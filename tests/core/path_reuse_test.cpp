@@ -21,7 +21,7 @@
 #include <auvplan/core/cost_model.h>
 #include <auvplan/core/grid_planner.h>
 
-namespace {
+namespace path_reuse_test {
 
 using auvplan::Arena;
 using auvplan::Cell;
@@ -247,4 +247,4 @@ TEST(PathReuse, SameAsFullExtractionWithThreat3D) {
   check_seeds<3, CostModel<3>>(params, 4000);
 }
 
-}  // namespace
+}  // namespace path_reuse_test
