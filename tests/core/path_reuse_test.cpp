@@ -122,8 +122,8 @@ class ReuseRun {
       } else if (kind >= 10) {
         // open or close a gap in a wall
         if (!wall_.empty()) {
-          const Cell c = wall_[static_cast<std::size_t>(
-              rng_.range(0, static_cast<int>(wall_.size()) - 1))];
+          const Cell c =
+              wall_[static_cast<std::size_t>(rng_.range(0, static_cast<int>(wall_.size()) - 1))];
           const Cell e{c.x + 1, c.y + 1, kDim == 3 ? c.z + 1 : 0};
           const bool blocked = rng_.chance(0.5);
           for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(c, e, blocked);
