@@ -15,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include "owned_planner.h"
 #include "test_rng.h"
 
 #include <auvplan/core/arena.h>
@@ -23,7 +24,6 @@
 
 namespace path_reuse_test {
 
-using auvplan::Arena;
 using auvplan::Cell;
 using auvplan::CostModel;
 using auvplan::CostParams;
@@ -31,18 +31,8 @@ using auvplan::Dims;
 using auvplan::GridPlanner;
 using auvplan::PlannerConfig;
 using auvplan::Status;
+using auvplan_test::Owned;  // owned_planner.h
 using auvplan_test::Rng;
-
-template <class P>
-struct Owned {
-  std::vector<std::uint8_t> memory;
-  std::unique_ptr<P> planner = std::make_unique<P>();
-  Status init(const PlannerConfig& cfg, const typename P::CostParams& params) {
-    memory.assign(P::bytes_required(cfg, params), 0);
-    Arena arena(memory.data(), memory.size());
-    return planner->init(arena, cfg, params);
-  }
-};
 
 template <int kDim, class Cost>
 class ReuseRun {
@@ -86,7 +76,7 @@ class ReuseRun {
     goal_ = random_cell();
     block(start_, false);
     block(goal_, false);
-    for (P* p : {a_.planner.get(), b_.planner.get()}) {
+    for (P* p : {a_.p.get(), b_.p.get()}) {
       if (p->set_goal(goal_) != Status::kOk || p->set_start(start_) != Status::kOk) {
         return "set_goal / set_start failed";
       }
@@ -99,9 +89,9 @@ class ReuseRun {
       const int kind = rng_.range(0, 11);
       if (kind <= 5) {
         // move one cell along the path, then discover cells around it
-        if (a_.planner->path_size() >= 2U) {
-          start_ = a_.planner->path_cell(1);
-          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_start(start_);
+        if (a_.p->path_size() >= 2U) {
+          start_ = a_.p->path_cell(1);
+          for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_start(start_);
         }
         const int r = rng_.range(1, 4);
         const int count = rng_.range(0, 6);
@@ -116,9 +106,9 @@ class ReuseRun {
         const Cell e{c.x + rng_.range(0, 3), c.y + rng_.range(0, 3),
                      kDim == 3 ? c.z + rng_.range(0, 3) : 0};
         const bool blocked = rng_.chance(0.5);
-        for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(c, e, blocked);
-        for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(start_, start_, false);
-        for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(goal_, goal_, false);
+        for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(c, e, blocked);
+        for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(start_, start_, false);
+        for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(goal_, goal_, false);
       } else if (kind >= 10) {
         // open or close a gap in a wall
         if (!wall_.empty()) {
@@ -126,24 +116,24 @@ class ReuseRun {
               wall_[static_cast<std::size_t>(rng_.range(0, static_cast<int>(wall_.size()) - 1))];
           const Cell e{c.x + 1, c.y + 1, kDim == 3 ? c.z + 1 : 0};
           const bool blocked = rng_.chance(0.5);
-          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(c, e, blocked);
-          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(start_, start_, false);
-          for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_box(goal_, goal_, false);
+          for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(c, e, blocked);
+          for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(start_, start_, false);
+          for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_box(goal_, goal_, false);
         }
       } else if (kind == 8) {
         start_ = random_cell();  // a jump
         block(start_, false);
-        for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_start(start_);
+        for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_start(start_);
       } else {
         goal_ = random_cell();  // a new goal: a restart
         block(goal_, false);
-        for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_goal(goal_);
+        for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_goal(goal_);
       }
       err = plan_both(what.str());
       if (!err.empty()) return err;
     }
-    reused = a_.planner->stats().path_reused;
-    if (b_.planner->stats().path_reused != 0U) return "the planner without reuse reused";
+    reused = a_.p->stats().path_reused;
+    if (b_.p->stats().path_reused != 0U) return "the planner without reuse reused";
     return "";
   }
 
@@ -157,14 +147,14 @@ class ReuseRun {
            c.z < dims_.depth;
   }
   void block(const Cell& c, bool blocked) {
-    for (P* p : {a_.planner.get(), b_.planner.get()}) (void)p->set_blocked(c, blocked);
+    for (P* p : {a_.p.get(), b_.p.get()}) (void)p->set_blocked(c, blocked);
   }
 
   // Plans both (the one with reuse sliced or not, a change between slices
   // now and then), then compares.
   std::string plan_both(const std::string& what) {
-    P& a = *a_.planner;
-    P& b = *b_.planner;
+    P& a = *a_.p;
+    P& b = *b_.p;
     Status sa = Status::kInProgress;
     const int mode = rng_.range(0, 3);
     const std::uint32_t budget = mode == 0 ? 0U : (mode == 1 ? 1U : (mode == 2 ? 2U : 7U));

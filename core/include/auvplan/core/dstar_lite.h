@@ -414,10 +414,9 @@ class DStarLite {
     return best;
   }
 
- public:
-  /// Calls f(t, c(s,t), move) for the successors t of s with g(t) < inf, in
-  /// the graph's order. O(degree); with a graph that has
-  /// for_each_successor_if, no edge cost is computed for the others.
+  // Calls f(t, c(s,t), move) for the successors t of s with g(t) < inf, in
+  // the graph's order. O(degree); with a graph that has
+  // for_each_successor_if, no edge cost is computed for the others.
   template <class F>
   void for_each_finite_successor(std::uint32_t s, F&& f) const {
     if (resetting_) return;
@@ -425,7 +424,6 @@ class DStarLite {
         *graph_, s, [this](std::uint32_t t) { return g_[t] != kInfinity; }, f, 0);
   }
 
- private:
   template <class G, class K, class F>
   static auto successors_if(const G& g, std::uint32_t s, K&& keep, F&& f, int)
       -> decltype(g.for_each_successor_if(s, keep, f), void()) {
