@@ -37,6 +37,7 @@
 #include "auvplan/core/assert.h"
 #include "auvplan/core/indexed_heap.h"
 #include "auvplan/core/status.h"
+#include "auvplan/core/unordered_buckets.h"
 
 namespace auvplan {
 
@@ -281,7 +282,53 @@ class BucketQueue {
     }
   }
 
+  // ---- The unordered phase (unordered_buckets.h) ----------------------
+  // While DStarLite's search from scratch sweeps, the queue is unordered k1
+  // buckets in the heap part's slots (the lists are empty, the ring heads
+  // serve the buckets); order_key_at() and heapify_at() then make all of
+  // it the heap part, and end_ordering() empties the ring again. The same
+  // methods as IndexedHeap's, every one O(1) unless stated.
+  using Buckets = unordered_detail::Buckets<Cold>;
+  /// Precondition: empty(). O(kBuckets).
+  void begin_unordered(std::uint64_t bucket) noexcept { buckets().begin(bucket); }
+  [[nodiscard]] std::uint64_t window_bucket(double k1) const noexcept {
+    return unordered_detail::window_bucket(k1, front_);
+  }
+  [[nodiscard]] std::uint64_t front_bucket() const noexcept { return front_; }
+  /// O(kBuckets), O(1) amortised over a sweep.
+  [[nodiscard]] std::uint32_t unordered_front() noexcept { return buckets().first(); }
+  [[nodiscard]] std::uint32_t id_at(std::uint32_t p) const noexcept { return cold_[p].id; }
+  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id,
+                                           std::uint64_t bucket, double value) noexcept {
+    return buckets().update_at(p, id, bucket, value);
+  }
+  void unordered_erase(std::uint32_t p) noexcept { buckets().erase(p, sentinel()); }
+  void order_key_at(std::uint32_t p, const Key& key) noexcept {
+    AUVPLAN_ASSERT(p < heap_size_);
+    key_[p] = heap_detail::encode(key);
+  }
+  static constexpr std::uint32_t inner_nodes(std::uint32_t n) noexcept {
+    return n < 2U ? 0U : (n - 2U) / kArity + 1U;
+  }
+  /// O(log n).
+  void heapify_at(std::uint32_t i) noexcept {
+    AUVPLAN_ASSERT(i < heap_size_);
+    const Cold c = cold_[i];  // a copy: the sift overwrites slot i
+    sift_down(i, key_[i], c);
+  }
+  /// O(kBuckets).
+  void end_ordering() noexcept {
+    for (std::uint32_t j = 0; j < kBuckets; ++j) head_[j] = kAbsent;
+    cur_ = heap_size_ != 0 ? bucket_of_top() : 0;
+    set_first(kNoList);
+  }
+
  private:
+  Buckets buckets() noexcept {
+    static_assert(unordered_detail::kRing == kBuckets, "the ring heads serve both");
+    return Buckets{pos_, key_, cold_, head_, heap_size_, high_water_, front_, capacity_};
+  }
+
   // Slots: the capacity plus kArity - 1 spare ones, so that the gap between
   // the heap and the lists is never narrower than kArity - 1 (the children
   // of the last inner node can be read).
@@ -470,6 +517,7 @@ class BucketQueue {
   std::uint64_t bits_[kWords] = {};  ///< ring slots whose list is not empty
   double scale_ = kDefaultBucketScale;
   std::uint64_t cur_ = 0;          ///< bucket of the last settled top
+  std::uint64_t front_ = 0;        ///< the unordered phase's lowest bucket
   std::uint64_t first_ = kNoList;  ///< <= the lowest listed bucket (kNoList: none)
   std::uint64_t limit_ = ~0ULL;    ///< order bits of first_'s lowest k1
   std::uint32_t ids_ = 0;

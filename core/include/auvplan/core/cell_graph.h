@@ -26,6 +26,9 @@ class CellGraph {
   /// measured faster there, and slower in 2D and with the full cost;
   /// docs/performance.md), others in an IndexedHeap.
   static constexpr bool kBucketQueue = kDim == 3 && std::is_same_v<Cost, LengthCost<3>>;
+  /// D* Lite's searches from scratch sweep with an unordered queue
+  /// (DStarLite::kSweeps) with the length cost.
+  static constexpr bool kSweep = std::is_same_v<Cost, LengthCost<kDim>>;
   static constexpr std::uint64_t states_for(std::uint64_t cells) noexcept { return cells; }
   static constexpr int kNoHeading = kMoves;
 

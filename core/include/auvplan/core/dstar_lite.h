@@ -25,6 +25,7 @@
 #include "auvplan/core/geometry.h"
 #include "auvplan/core/indexed_heap.h"
 #include "auvplan/core/status.h"
+#include "auvplan/core/unordered_buckets.h"
 
 namespace auvplan {
 
@@ -72,6 +73,10 @@ template <class G, class = void>
 struct BucketQueued : std::false_type {};
 template <class G>
 struct BucketQueued<G, std::enable_if_t<G::kBucketQueue>> : std::true_type {};
+template <class G, class = void>
+struct Sweeps : std::false_type {};
+template <class G>
+struct Sweeps<G, std::enable_if_t<G::kSweep>> : std::true_type {};
 }  // namespace dstar_detail
 
 template <class Graph>
@@ -82,6 +87,13 @@ class DStarLite {
   /// faster: its heap stays small and in cache), else IndexedHeap.
   using Queue =
       std::conditional_t<dstar_detail::BucketQueued<Graph>::value, BucketQueue, IndexedHeap>;
+  /// Whether a search from scratch sweeps (Graph::kSweep): until its start is reached, or a change arrives, the
+  /// queue is unordered in buckets of k1 (unordered_buckets.h),
+  /// then it is ordered into the heap and the search goes on exactly as
+  /// D* Lite. Same costs; the vertices it settles may differ among ties.
+  /// Only with heuristic weight 1 (keys then never fall: the scaled
+  /// heuristic is consistent). docs/design.md, "The first plan's sweep".
+  static constexpr bool kSweeps = dstar_detail::Sweeps<Graph>::value;
 
   static constexpr std::size_t bytes_required(std::uint32_t states,
                                               std::uint32_t queue_capacity) noexcept {
@@ -118,6 +130,7 @@ class DStarLite {
     start_point_ = graph_->point(start);
     reset_next_ = 0;
     resetting_ = true;
+    phase_ = Phase::kExact;
     raise_limit_ = kNoRaiseLimit;
     raise_limited_ = false;
   }
@@ -165,6 +178,11 @@ class DStarLite {
   /// pending: the fresh search will see the change anyway).
   bool state_changed(std::uint32_t s) noexcept {
     if (resetting_) return false;
+    if (phase_ != Phase::kExact) {
+      // a caller that did not order_queue() first: order it now, whole
+      Work all{~std::uint64_t{0} / 2U, 0};
+      (void)order_queue(all);
+    }
     sync_start();
     if (graph_->is_goal(s)) return true;
     set_rhs(s, best_through_successors(s));
@@ -186,6 +204,25 @@ class DStarLite {
   /// caller clears them. A restart's reset changes every g without marking.
   /// nullptr (the default): no marks. O(1).
   void set_change_marks(std::uint64_t* marks) noexcept { marks_ = marks; }
+
+  /// Orders a sweeping search's queue into the heap within `w` (kPopTicks
+  /// per entry, then kPopTicks x (1 + log4 size) per inner node), as a map
+  /// change needs before state_changed() (which otherwise does it whole).
+  /// True once the queue is an exact heap, at once when it is one already.
+  /// O(size log size) in all, sliced by `w`.
+  bool order_queue(Work& w) noexcept {
+    if constexpr (kSweeps) {
+      if (phase_ == Phase::kExact) return true;
+      if (phase_ == Phase::kSweep) begin_ordering();
+      return continue_ordering(w);
+    } else {
+      (void)w;
+      return true;
+    }
+  }
+  /// Whether the queue is unordered or being ordered (a first plan's
+  /// sweep). O(1).
+  [[nodiscard]] bool sweeping() const noexcept { return phase_ != Phase::kExact; }
 
   /// Whether a restart's reset is still pending.
   [[nodiscard]] bool resetting() const noexcept { return resetting_; }
@@ -224,6 +261,24 @@ class DStarLite {
       if (overflow_) {
         result = Status::kCapacityExceeded;
         break;
+      }
+      if constexpr (kSweeps) {
+        if (phase_ == Phase::kSweep) {
+          const std::uint32_t at = heap_.unordered_front();
+          if (at == Queue::kAbsent || sweep_reached_start()) {
+            begin_ordering();
+            continue;
+          }
+          if (!w.afford(kExpansionTicks)) break;
+          w.charge(kExpansionTicks);
+          ++n;
+          sweep_expand(at);
+          continue;
+        }
+        if (phase_ == Phase::kOrdering) {
+          if (!continue_ordering(w)) break;
+          continue;
+        }
       }
       if (raising_) {
         if (!continue_raise(w)) break;
@@ -309,8 +364,106 @@ class DStarLite {
              kResetStatesPerUnit);
     if (reset_next_ < states_) return false;
     resetting_ = false;
+    heap_.end_ordering();  // empty: forgets an abandoned sweep's ring, O(ring)
     heap_.reset_high_water();
+    if constexpr (kSweeps) {
+      if (weight_ == 1.0) {
+        heap_.begin_unordered(0);
+        phase_ = Phase::kSweep;
+      }
+    }
     graph_->for_each_goal([this](std::uint32_t goal) { set_rhs(goal, 0.0); });
+    return true;
+  }
+
+  // ---- The sweep (a search from scratch, unordered queue) -------------
+  // Correctness does not rest on the order of expansions: D* Lite's
+  // invariants (rhs(s) is the best one-step value through the successors'
+  // g, and the queue holds exactly the inconsistent states) hold after each
+  // of them, in any order; and when they hold, every consistent state with
+  // a key at or below the queue's smallest one has its exact cost-to-goal
+  // (follow the best successors: a state reached through g values that are
+  // too low or too high ends at an inconsistent state with a key no larger,
+  // by the heuristic's consistency). So the sweep expands the states of the
+  // lowest bucket in any order; a state settled too early is reopened when
+  // a cheaper value reaches it (overconsistent again, queued again), as in
+  // A* with an inconsistent order. Once the lowest bucket reaches the
+  // start's key, the queue is ordered into the heap and D* Lite's own
+  // loop ends the search with its exact stop test.
+
+  // Whether the front bucket has reached the start's key (rhs(start) +
+  // k_m: h(start, start) = 0): every entry in a higher bucket has a larger
+  // k1, those in the front bucket are left to the exact heap.
+  bool sweep_reached_start() const noexcept {
+    const std::uint32_t at = heap_.slot(start_);
+    const double rs = at == Queue::kAbsent ? g_[start_] : heap_.value_at(at);
+    if (rs == kInfinity) return false;
+    return heap_.front_bucket() >= unordered_detail::bucket_of(rs + km_);
+  }
+
+  // An expansion of the sweep: the same arithmetic as expand_top's
+  // overconsistent branch (every queued state is overconsistent here: no
+  // cost has risen since the restart), with the bucket of k1 for the key.
+  void sweep_expand(std::uint32_t at_u) noexcept {
+    const std::uint32_t u = heap_.id_at(at_u);
+    const double rhs_u = heap_.value_at(at_u);
+    const Cell pu = graph_->point(u);
+    const std::uint64_t b = heap_.window_bucket(key_at(pu, g_[u], rhs_u).k1);
+    if (b > heap_.front_bucket()) {  // its key rose (the start moved): later
+      (void)heap_.unordered_update_at(at_u, u, b, rhs_u);
+      return;
+    }
+    g_[u] = rhs_u;
+    mark_changed(u);
+    heap_.unordered_erase(at_u);
+    const double gu = rhs_u;
+    graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
+      if (graph_->is_goal(p)) return;
+      const double candidate = c + gu;
+      const std::uint32_t at = heap_.slot(p);
+      const double gp = g_[p];
+      const double rhs_p = at == Queue::kAbsent ? gp : heap_.value_at(at);
+      if (!(candidate < rhs_p)) return;
+      if (candidate == gp) {  // queued (rhs_p < gp), consistent now
+        heap_.unordered_erase(at);
+        return;
+      }
+      const Key kp = key_at(MoveTable<Graph::kDims>::before(pu, move), gp, candidate);
+      if (heap_.unordered_update_at(at, p, heap_.window_bucket(kp.k1), candidate) != Status::kOk) {
+        overflow_ = true;
+        ++stats_.overflows;
+      }
+    });
+  }
+
+  void begin_ordering() noexcept {
+    phase_ = Phase::kOrdering;
+    order_next_ = 0;
+    heapify_next_ = Queue::inner_nodes(heap_.size());
+    std::uint64_t levels = 1;
+    for (std::uint64_t span = 1; span < heap_.size(); span *= Queue::kArity) ++levels;
+    sift_ticks_ = kPopTicks * levels;
+  }
+
+  // Gives every entry its key, then heapifies (Floyd: sift down each inner
+  // node from the last one). False when the budget ran out first.
+  bool continue_ordering(Work& w) noexcept {
+    const std::uint32_t n = heap_.size();
+    while (order_next_ < n) {
+      if (!w.afford(kPopTicks)) return false;
+      w.charge(kPopTicks);
+      const std::uint32_t id = heap_.id_at(order_next_);
+      heap_.order_key_at(order_next_, key_of(id, g_[id], heap_.value_at(order_next_)));
+      ++order_next_;
+    }
+    while (heapify_next_ > 0) {
+      if (!w.afford(sift_ticks_)) return false;
+      w.charge(sift_ticks_);
+      --heapify_next_;
+      heap_.heapify_at(heapify_next_);
+    }
+    heap_.end_ordering();
+    phase_ = Phase::kExact;
     return true;
   }
 
@@ -438,6 +591,21 @@ class DStarLite {
 
   // UpdateVertex with the new rhs: queued iff inconsistent.
   void set_rhs(std::uint32_t s, double value) noexcept {
+    if constexpr (kSweeps) {
+      if (phase_ == Phase::kSweep) {  // seeding the goals
+        const std::uint32_t at = heap_.slot(s);
+        if (value != g_[s]) {
+          const std::uint64_t b = heap_.window_bucket(key_of(s, g_[s], value).k1);
+          if (heap_.unordered_update_at(at, s, b, value) != Status::kOk) {
+            overflow_ = true;
+            ++stats_.overflows;
+          }
+        } else if (at != Queue::kAbsent) {
+          heap_.unordered_erase(at);
+        }
+        return;
+      }
+    }
     if (value != g_[s]) {
       if (heap_.push_or_update(s, key_of(s, g_[s], value), value) != Status::kOk) {
         overflow_ = true;
@@ -520,6 +688,11 @@ class DStarLite {
   bool ready_ = false;
   bool resetting_ = false;
   std::uint32_t reset_next_ = 0;
+  enum class Phase : std::uint8_t { kExact, kSweep, kOrdering };
+  Phase phase_ = Phase::kExact;  ///< see kSweeps
+  std::uint32_t order_next_ = 0;     ///< next slot to give its key
+  std::uint32_t heapify_next_ = 0;   ///< inner nodes left to sift down
+  std::uint64_t sift_ticks_ = 0;     ///< charge of one sift-down
   bool raising_ = false;  ///< an underconsistent expansion is half done
   std::uint32_t raise_u_ = 0;
   double raise_g_old_ = 0.0;

@@ -634,6 +634,8 @@ class GridPlanner {
   // each. False when the budget ran out.
   bool continue_cell(Work& w) noexcept {
     const bool searching = live_ && !search_.resetting();
+    // a first plan's unordered queue is ordered before its first change
+    if (searching && !search_.order_queue(w)) return false;
     while (cur_h_ < Graph::kHeadings) {
       const std::uint64_t cost = searching ? kUnit : kSmall;
       if (!w.afford(cost)) return false;

@@ -17,73 +17,11 @@
 #include "auvplan/core/arena.h"
 #include "auvplan/core/assert.h"
 #include "auvplan/core/geometry.h"
+#include "auvplan/core/heap_keys.h"
 #include "auvplan/core/status.h"
+#include "auvplan/core/unordered_buckets.h"
 
 namespace auvplan {
-
-/// Lexicographic priority (k1, k2) as in D* Lite. The comparison evaluates
-/// both parts and combines them without branches: k1 ties are rare and
-/// unpredictable, and a mispredicted branch costs more than the extra
-/// compare (callgrind and perf, docs/performance.md).
-struct Key {
-  double k1 = kInfinity;
-  double k2 = kInfinity;
-  friend constexpr bool operator<(const Key& a, const Key& b) noexcept {
-    return (a.k1 < b.k1) | ((a.k1 == b.k1) & (a.k2 < b.k2));
-  }
-};
-
-namespace heap_detail {
-
-constexpr std::uint64_t kSign = 0x8000000000000000ULL;
-
-/// A double as an unsigned integer with the same order: the sign bit is
-/// flipped for x >= 0, all bits for x < 0. -0.0 becomes +0.0 first (they
-/// compare equal as doubles). NaN has no place in the order (not a key).
-inline std::uint64_t order_bits(double x) noexcept {
-  const double canonical = x + 0.0;  // -0.0 + 0.0 == +0.0 (round to nearest)
-  std::uint64_t u = 0;
-  std::memcpy(&u, &canonical, sizeof u);
-  const std::uint64_t negative = 0U - (u >> 63U);  // all ones for x < 0
-  return u ^ (negative | kSign);
-}
-
-inline double from_order_bits(std::uint64_t b) noexcept {
-  const std::uint64_t was_negative = 0U - ((b >> 63U) ^ 1U);
-  const std::uint64_t u = b ^ (was_negative | kSign);
-  double x = 0.0;
-  std::memcpy(&x, &u, sizeof x);
-  return x;
-}
-
-#if defined(__SIZEOF_INT128__)
-// (k1, k2) as one 128-bit unsigned value: one compare-and-borrow pair.
-__extension__ using KeyBits = unsigned __int128;
-inline KeyBits encode(const Key& k) noexcept {
-  return (static_cast<KeyBits>(order_bits(k.k1)) << 64U) | order_bits(k.k2);
-}
-inline Key decode(KeyBits b) noexcept {
-  return Key{from_order_bits(static_cast<std::uint64_t>(b >> 64U)),
-             from_order_bits(static_cast<std::uint64_t>(b))};
-}
-inline bool less(KeyBits a, KeyBits b) noexcept { return a < b; }
-/// The k1 half, as order bits.
-inline std::uint64_t high_bits(KeyBits b) noexcept { return static_cast<std::uint64_t>(b >> 64U); }
-#else
-// 32-bit targets (Cortex-M): the same order on two 64-bit words.
-struct KeyBits {
-  std::uint64_t hi;
-  std::uint64_t lo;
-};
-inline KeyBits encode(const Key& k) noexcept { return KeyBits{order_bits(k.k1), order_bits(k.k2)}; }
-inline Key decode(KeyBits b) noexcept { return Key{from_order_bits(b.hi), from_order_bits(b.lo)}; }
-inline bool less(KeyBits a, KeyBits b) noexcept {
-  return (a.hi < b.hi) | ((a.hi == b.hi) & (a.lo < b.lo));
-}
-inline std::uint64_t high_bits(KeyBits b) noexcept { return b.hi; }
-#endif
-
-}  // namespace heap_detail
 
 class IndexedHeap {
  public:
@@ -109,7 +47,8 @@ class IndexedHeap {
   static constexpr std::size_t bytes_required(std::uint32_t ids, std::uint32_t capacity) noexcept {
     return arena_bytes_for<std::uint32_t>(ids) +
            arena_bytes_for<heap_detail::KeyBits>(key_slots(capacity)) +
-           arena_bytes_for<Cold>(capacity);
+           arena_bytes_for<Cold>(capacity) +
+           arena_bytes_for<std::uint32_t>(unordered_detail::kRing);
   }
 
   /// Ids are 0..ids-1; at most `capacity` of them are queued at once.
@@ -118,9 +57,11 @@ class IndexedHeap {
     pos_ = arena.take<std::uint32_t>(ids);
     key_ = arena.take<heap_detail::KeyBits>(key_slots(capacity));
     cold_ = arena.take<Cold>(capacity);
-    if (pos_ == nullptr || key_ == nullptr || cold_ == nullptr) {
+    head_ = arena.take<std::uint32_t>(unordered_detail::kRing);
+    if (pos_ == nullptr || key_ == nullptr || cold_ == nullptr || head_ == nullptr) {
       return Status::kCapacityExceeded;
     }
+    for (std::uint32_t r = 0; r < unordered_detail::kRing; ++r) head_[r] = kAbsent;
     ids_ = ids;
     capacity_ = capacity;
     for (std::uint32_t i = 0; i < ids; ++i) pos_[i] = kAbsent;
@@ -241,7 +182,56 @@ class IndexedHeap {
     }
   }
 
+
+  // ---- The unordered phase (unordered_buckets.h) ----------------------
+  // While DStarLite's search from scratch sweeps, the queue is unordered k1
+  // buckets in these same arrays; order_key_at() and heapify_at() then make
+  // it this heap. Every method O(1) unless stated.
+  using Buckets = unordered_detail::Buckets<Cold>;
+  /// Precondition: empty(). O(kRing).
+  void begin_unordered(std::uint64_t bucket) noexcept { buckets().begin(bucket); }
+  /// The bucket of k1 clamped into the ring's window.
+  [[nodiscard]] std::uint64_t window_bucket(double k1) const noexcept {
+    return unordered_detail::window_bucket(k1, front_);
+  }
+  /// The lowest bucket that may hold an entry.
+  [[nodiscard]] std::uint64_t front_bucket() const noexcept { return front_; }
+  /// The slot of an entry of the lowest non-empty bucket (which becomes the
+  /// front), kAbsent when empty. O(kRing), O(1) amortised over a sweep.
+  [[nodiscard]] std::uint32_t unordered_front() noexcept { return buckets().first(); }
+  [[nodiscard]] std::uint32_t id_at(std::uint32_t p) const noexcept { return cold_[p].id; }
+  /// Inserts `id` (p == kAbsent) into `bucket` (from window_bucket()) or
+  /// sets its payload and moves it there; kCapacityExceeded (no change)
+  /// when a new id does not fit.
+  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id,
+                                           std::uint64_t bucket, double value) noexcept {
+    return buckets().update_at(p, id, bucket, value);
+  }
+  /// Removes the entry in slot `p` (< size()).
+  void unordered_erase(std::uint32_t p) noexcept { buckets().erase(p, sentinel()); }
+  /// Ordering: every slot below size() gets its key (dropping its links),
+  /// then heapify_at(i) for each inner node i from the last down to 0
+  /// (O(log n) each); then end_ordering(). The heap is valid after it.
+  void order_key_at(std::uint32_t p, const Key& key) noexcept {
+    AUVPLAN_ASSERT(p < size_);
+    key_[p] = heap_detail::encode(key);
+  }
+  /// Inner nodes (with at least one child) of a heap of `n` entries.
+  static constexpr std::uint32_t inner_nodes(std::uint32_t n) noexcept {
+    return n < 2U ? 0U : (n - 2U) / kArity + 1U;
+  }
+  void heapify_at(std::uint32_t i) noexcept {
+    AUVPLAN_ASSERT(i < size_);
+    const Cold c = cold_[i];  // a copy: the sift overwrites slot i
+    sift_down(i, key_[i], c);
+  }
+  void end_ordering() noexcept {}
+
  private:
+  Buckets buckets() noexcept {
+    return Buckets{pos_, key_, cold_, head_, size_, high_water_, front_, capacity_};
+  }
+
   // Key slots: the queue plus kArity - 1 spare ones, so that all kArity
   // children of any inner node can be read. Every slot at or above size_
   // holds the sentinel, the largest key, which never wins against a queued
@@ -324,6 +314,8 @@ class IndexedHeap {
   std::uint32_t* pos_ = nullptr;
   heap_detail::KeyBits* key_ = nullptr;  ///< key_slots(capacity_) slots
   Cold* cold_ = nullptr;                 ///< payload and id, moved with the key
+  std::uint32_t* head_ = nullptr;        ///< the unordered phase's bucket heads
+  std::uint64_t front_ = 0;              ///< the unordered phase's lowest bucket
   std::uint32_t ids_ = 0;
   std::uint32_t capacity_ = 0;
   std::uint32_t size_ = 0;
