@@ -303,23 +303,59 @@ class BucketQueue {
     return buckets().update_at(p, id, bucket, value);
   }
   void unordered_erase(std::uint32_t p) noexcept { buckets().erase(p, sentinel()); }
-  void order_key_at(std::uint32_t p, const Key& key) noexcept {
+  /// Ordering (IndexedHeap's steps): begin_ordering() empties the ring and
+  /// puts cur at the sweep's front; order_key_at(p, key) then lists an
+  /// entry whose bucket is in the window (the last unkeyed entry fills slot
+  /// p, and it returns false) or keeps it in slot p for the heap part
+  /// (true); heapify_at() orders the heap part, end_ordering() is a no-op.
+  /// O(kBuckets) / O(1) / O(log n) / O(1).
+  void begin_ordering() noexcept {
+    for (std::uint32_t j = 0; j < kBuckets; ++j) head_[j] = kAbsent;
+    list_size_ = 0;
+    set_first(kNoList);
+    cur_ = bucket_of(static_cast<double>(front_) / unordered_detail::kBucketsPerUnit);
+  }
+  [[nodiscard]] std::uint32_t unordered_size() const noexcept { return heap_size_; }
+  bool order_key_at(std::uint32_t p, const Key& key) noexcept {
     AUVPLAN_ASSERT(p < heap_size_);
-    key_[p] = heap_detail::encode(key);
+    const heap_detail::KeyBits k = heap_detail::encode(key);
+    const std::uint64_t b = bucket_of(key.k1);
+    const bool waits = b - cur_ - 1U < kBuckets - 1U;  // cur < b < cur + kBuckets
+    if (!waits || list_size_ == list_cap_) {
+      key_[p] = k;
+      return true;
+    }
+    const Cold c = cold_[p];
+    const std::uint32_t last = --heap_size_;
+    if (p != last) {
+      key_[p] = key_[last];
+      cold_[p] = cold_[last];
+      pos_[cold_[p].id] = p;
+    }
+    key_[last] = sentinel();
+    const std::uint32_t at = slots_ - ++list_size_;
+    key_[at] = k;
+    cold_[at] = c;
+    pos_[c.id] = at;
+    link(at, b);
+    return false;
   }
   static constexpr std::uint32_t inner_nodes(std::uint32_t n) noexcept {
     return n < 2U ? 0U : (n - 2U) / kArity + 1U;
   }
-  /// O(log n).
   void heapify_at(std::uint32_t i) noexcept {
     AUVPLAN_ASSERT(i < heap_size_);
     const Cold c = cold_[i];  // a copy: the sift overwrites slot i
     sift_down(i, key_[i], c);
   }
-  /// O(kBuckets).
-  void end_ordering() noexcept {
+  void end_ordering() noexcept {}
+  /// After a sweep was abandoned and the queue emptied: the ring heads are
+  /// the lists' again. O(kBuckets).
+  void forget_unordered() noexcept {
+    AUVPLAN_ASSERT(empty());
     for (std::uint32_t j = 0; j < kBuckets; ++j) head_[j] = kAbsent;
-    cur_ = heap_size_ != 0 ? bucket_of_top() : 0;
+    for (std::uint64_t& w : bits_) w = 0;
+    cur_ = 0;
     set_first(kNoList);
   }
 

@@ -364,7 +364,7 @@ class DStarLite {
              kResetStatesPerUnit);
     if (reset_next_ < states_) return false;
     resetting_ = false;
-    heap_.end_ordering();  // empty: forgets an abandoned sweep's ring, O(ring)
+    heap_.forget_unordered();  // an abandoned sweep's ring, O(ring)
     heap_.reset_high_water();
     if constexpr (kSweeps) {
       if (weight_ == 1.0) {
@@ -439,22 +439,30 @@ class DStarLite {
   void begin_ordering() noexcept {
     phase_ = Phase::kOrdering;
     order_next_ = 0;
-    heapify_next_ = Queue::inner_nodes(heap_.size());
-    std::uint64_t levels = 1;
-    for (std::uint64_t span = 1; span < heap_.size(); span *= Queue::kArity) ++levels;
-    sift_ticks_ = kPopTicks * levels;
+    heapify_next_ = kNotStarted;
+    heap_.begin_ordering();
   }
+  static constexpr std::uint32_t kNotStarted = 0xFFFFFFFFU;
 
-  // Gives every entry its key, then heapifies (Floyd: sift down each inner
-  // node from the last one). False when the budget ran out first.
+  // Gives every entry its key (the queue may move it out of the slots to
+  // heapify: BucketQueue lists the ones in its window), then heapifies
+  // (Floyd: sift down each inner node from the last one). False when the
+  // budget ran out first.
   bool continue_ordering(Work& w) noexcept {
-    const std::uint32_t n = heap_.size();
-    while (order_next_ < n) {
+    while (order_next_ < heap_.unordered_size()) {
       if (!w.afford(kPopTicks)) return false;
       w.charge(kPopTicks);
       const std::uint32_t id = heap_.id_at(order_next_);
-      heap_.order_key_at(order_next_, key_of(id, g_[id], heap_.value_at(order_next_)));
-      ++order_next_;
+      if (heap_.order_key_at(order_next_, key_of(id, g_[id], heap_.value_at(order_next_)))) {
+        ++order_next_;  // else the slot holds another unkeyed entry now
+      }
+    }
+    if (heapify_next_ == kNotStarted) {
+      const std::uint32_t n = heap_.unordered_size();
+      heapify_next_ = Queue::inner_nodes(n);
+      std::uint64_t levels = 1;
+      for (std::uint64_t span = 1; span < n; span *= Queue::kArity) ++levels;
+      sift_ticks_ = kPopTicks * levels;
     }
     while (heapify_next_ > 0) {
       if (!w.afford(sift_ticks_)) return false;

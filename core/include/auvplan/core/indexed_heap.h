@@ -209,12 +209,17 @@ class IndexedHeap {
   }
   /// Removes the entry in slot `p` (< size()).
   void unordered_erase(std::uint32_t p) noexcept { buckets().erase(p, sentinel()); }
-  /// Ordering: every slot below size() gets its key (dropping its links),
-  /// then heapify_at(i) for each inner node i from the last down to 0
-  /// (O(log n) each); then end_ordering(). The heap is valid after it.
-  void order_key_at(std::uint32_t p, const Key& key) noexcept {
+  /// Ordering: begin_ordering(), then every slot below unordered_size()
+  /// gets its key (order_key_at, which drops its links), then heapify_at(i)
+  /// for each inner node i of unordered_size() entries from the last down
+  /// to 0 (O(log n) each), then end_ordering(). The heap is valid after it.
+  void begin_ordering() noexcept {}
+  [[nodiscard]] std::uint32_t unordered_size() const noexcept { return size_; }
+  /// Always true: the entry stays in slot p.
+  bool order_key_at(std::uint32_t p, const Key& key) noexcept {
     AUVPLAN_ASSERT(p < size_);
     key_[p] = heap_detail::encode(key);
+    return true;
   }
   /// Inner nodes (with at least one child) of a heap of `n` entries.
   static constexpr std::uint32_t inner_nodes(std::uint32_t n) noexcept {
@@ -226,6 +231,9 @@ class IndexedHeap {
     sift_down(i, key_[i], c);
   }
   void end_ordering() noexcept {}
+  /// After a sweep was abandoned and the queue emptied: nothing to do here
+  /// (begin_unordered() resets the ring).
+  void forget_unordered() noexcept {}
 
  private:
   Buckets buckets() noexcept {
