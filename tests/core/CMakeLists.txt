@@ -59,6 +59,7 @@ auvplan_core_test(core_path_reuse_test path_reuse_test.cpp)
 auvplan_core_test(core_free_space_test free_space_test.cpp)
 auvplan_core_test(core_indexed_heap_test indexed_heap_test.cpp)
 auvplan_core_test(core_bucket_queue_test bucket_queue_test.cpp)
+auvplan_core_test(core_unordered_queue_test unordered_queue_test.cpp)
 auvplan_core_test(core_capacity_test capacity_test.cpp)
 auvplan_core_test(core_bad_input_test bad_input_test.cpp)
 
