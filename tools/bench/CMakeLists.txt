@@ -25,6 +25,15 @@ target_link_libraries(auvplan-profile-plan PRIVATE auvplan::core auvplan_port_li
 target_compile_options(auvplan-profile-plan PRIVATE -g)
 auvplan_warnings(auvplan-profile-plan)
 
+# auvplan-profile-replan: the Moving AI maze replan and a fresh plan of the
+# changed map, for callgrind (docs/performance.md).
+add_executable(auvplan-profile-replan profile_replan.cpp)
+target_link_libraries(auvplan-profile-replan PRIVATE auvplan::core auvplan_port_linux)
+target_compile_options(auvplan-profile-replan PRIVATE -g)
+target_compile_definitions(auvplan-profile-replan PRIVATE
+  AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_BENCH_MOVINGAI_DIR}")
+auvplan_warnings(auvplan-profile-replan)
+
 # auvplan-distance-field-bench: incremental distance-field updates (4x4x4
 # block in 128^3 at r_max 3 and 15, one isolated cell in 128x128x32 at 15),
 # side by side with DynamicEDT3D (libdynamicedt3d-dev) when it is installed;

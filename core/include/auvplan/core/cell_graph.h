@@ -26,6 +26,9 @@ class CellGraph {
   /// measured faster there, and slower in 2D and with the full cost;
   /// docs/performance.md), others in an IndexedHeap.
   static constexpr bool kBucketQueue = kDim == 3 && std::is_same_v<Cost, LengthCost<3>>;
+  /// c(s,t) == c(t,s) for every move (DStarLite::kSymmetricGraph): the
+  /// length is, the full cost (threat at the cells, current) is not.
+  static constexpr bool kSymmetric = std::is_same_v<Cost, LengthCost<kDim>>;
   static constexpr std::uint64_t states_for(std::uint64_t cells) noexcept { return cells; }
   static constexpr int kNoHeading = kMoves;
 

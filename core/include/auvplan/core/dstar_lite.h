@@ -72,6 +72,10 @@ template <class G, class = void>
 struct BucketQueued : std::false_type {};
 template <class G>
 struct BucketQueued<G, std::enable_if_t<G::kBucketQueue>> : std::true_type {};
+template <class G, class = void>
+struct Symmetric : std::false_type {};
+template <class G>
+struct Symmetric<G, std::enable_if_t<G::kSymmetric>> : std::true_type {};
 }  // namespace dstar_detail
 
 template <class Graph>
@@ -138,6 +142,11 @@ class DStarLite {
   static constexpr std::uint64_t kResetStatesPerUnit = 16U * static_cast<std::uint64_t>(kDegree);
   /// States cleared per unit of budget (kept under its old name).
   static constexpr std::uint64_t kResetPerExpansion = kResetStatesPerUnit;
+  /// Graph::kSymmetric (optional): c(s,t) == c(t,s), bit for bit, for
+  /// every edge, and t is a predecessor of s exactly when it is a
+  /// successor. A raise then derives its rhs in the same scan that checks
+  /// it (continue_raise()).
+  static constexpr bool kSymmetricGraph = dstar_detail::Symmetric<Graph>::value;
 
   /// The vehicle is now at `start`. O(1); the cost is paid in later steps.
   void set_start(std::uint32_t start) noexcept { start_ = start; }
@@ -263,9 +272,13 @@ class DStarLite {
 
   /// Search values; kInfinity everywhere while a restart is pending.
   [[nodiscard]] double g(std::uint32_t s) const noexcept { return resetting_ ? kInfinity : g_[s]; }
+  /// rhs(s) = min over successors t of c(s,t) + g(t) (0 at a goal): O(1)
+  /// for a consistent state, O(degree) for a queued one (the queue holds
+  /// a bound for some: see continue_raise()).
   [[nodiscard]] double rhs(std::uint32_t s) const noexcept {
     if (resetting_) return kInfinity;
-    return heap_.contains(s) ? heap_.value(s) : g_[s];
+    if (!heap_.contains(s)) return g_[s];
+    return graph_->is_goal(s) ? 0.0 : best_through_successors(s);
   }
   [[nodiscard]] std::uint32_t start() const noexcept { return start_; }
   /// Cost-to-go of the start once step() returned kOk: rhs(start), which is
@@ -314,23 +327,45 @@ class DStarLite {
     return true;
   }
 
-  // The second half of an underconsistent expansion of raise_u_: every
-  // predecessor whose rhs went through it is re-derived, one unit each, and
-  // the walk resumes in the next step when the budget runs out. The
+  // The second half of an underconsistent expansion of raise_u_ (g now
+  // inf): every predecessor p whose rhs went through it is told, then u's
+  // own rhs is derived, one unit. A consistent p is queued as
+  // underconsistent without re-deriving it (its key is g + h whatever its
+  // rhs; its pop re-derives it, and finds a tie if it has one); an
+  // underconsistent p needs nothing; an overconsistent p is re-derived
+  // here, one unit each. u's rhs comes last, so that with skip_doomed() it
+  // leaves out the vertices just queued for a raise (the predecessors that
+  // went through u: their old g would hand u a value that is raised again
+  // at once, and the same for their predecessors, down the whole region).
+  // The walk resumes in the next step when the budget runs out; the
   // predecessors done so far are a bit mask (bit: move in plain mode, the
-  // predecessor's heading in lattice mode), so a map change in between that
-  // adds or drops predecessors cannot make the walk skip one (the changed
-  // ones are re-derived by the planner anyway).
+  // predecessor's heading in lattice mode), so a map change in between
+  // that adds or drops predecessors cannot make the walk skip one (the
+  // changed ones are re-derived by the planner anyway).
   bool continue_raise(Work& w) noexcept {
     bool done = true;
     const std::uint32_t u = raise_u_;
     const double g_old = raise_g_old_;
+    const Cell pu = graph_->point(u);
     graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
       if (!done) return;
       const int bit = Graph::kHeadings == 1 ? move : graph_->heading_of(p);
       const std::uint32_t mask = 1U << static_cast<unsigned>(bit);
       if ((raise_done_ & mask) != 0U) return;
-      if (graph_->is_goal(p) || rhs(p) != c + g_old) {
+      const std::uint32_t at = heap_.slot(p);
+      const double gp = g_[p];
+      const double stored = at == Queue::kAbsent ? gp : heap_.value_at(at);
+      if (graph_->is_goal(p) || stored != c + g_old || gp < stored) {
+        raise_done_ |= mask;  // not through u, or underconsistent already
+        return;
+      }
+      if (stored == gp) {
+        // consistent (or queued with rhs = g): underconsistent from now on
+        const Key kp = key_at(MoveTable<Graph::kDims>::before(pu, move), gp, kInfinity);
+        if (heap_.update_at(at, p, kp, kInfinity) != Status::kOk) {
+          overflow_ = true;
+          ++stats_.overflows;
+        }
         raise_done_ |= mask;
         return;
       }
@@ -341,10 +376,51 @@ class DStarLite {
       w.charge(kExpansionTicks);
       ++stats_.raise_units;
       raise_done_ |= mask;
-      set_rhs(p, best_through_successors(p));
+      set_rhs(p, gp == kInfinity ? raised_rhs(p) : best_through_successors(p));
     });
-    if (done) raising_ = false;
-    return done;
+    if (!done) return false;
+    if (!raise_rhs_pending_) {
+      raising_ = false;
+      return true;
+    }
+    if (!w.afford(kExpansionTicks)) return false;
+    w.charge(kExpansionTicks);
+    ++stats_.raise_units;
+    const double r = raised_rhs(u);
+    const std::uint32_t at = heap_.slot(u);
+    if (r == kInfinity) {
+      if (at != Queue::kAbsent) heap_.remove(u);  // g = rhs = inf: consistent
+    } else if (heap_.update_at(at, u, key_at(pu, kInfinity, r), r) != Status::kOk) {
+      overflow_ = true;
+      ++stats_.overflows;
+    }
+    raising_ = false;
+    return true;
+  }
+
+  // Whether a raised vertex's rhs leaves out its successors that are queued
+  // as underconsistent (raised_rhs()). Each such t is popped (key g(t) + h)
+  // before the key u would have through it (c + g(t) + h at least, the
+  // heuristic being consistent and scaled by 1 - 2^-26), or lowered first
+  // (only with weight 1 is its lower key sure to come first), and then
+  // either is raised (so u's rhs never went through it), or offers its g
+  // to u as a lowered vertex does: popped consistent, or made consistent
+  // by a candidate or a map change while queued (it then stays queued,
+  // rhs = g, until its pop offers it; set_rhs(), expand_top()).
+  bool skip_doomed() const noexcept { return weight_ == 1.0; }
+
+  // rhs of a raised vertex (g = inf).
+  double raised_rhs(std::uint32_t s) const noexcept {
+    if (graph_->is_goal(s)) return 0.0;
+    if (!skip_doomed()) return best_through_successors(s);
+    double best = kInfinity;
+    for_each_finite_successor(s, [&](std::uint32_t t, double c, int /*move*/) {
+      const std::uint32_t at = heap_.slot(t);
+      if (at != Queue::kAbsent && g_[t] < heap_.value_at(at)) return;
+      const double total = c + g_[t];
+      if (total < best) best = total;
+    });
+    return best;
   }
 
   Key key_of(std::uint32_t s, double g, double rhs) const noexcept {
@@ -437,13 +513,17 @@ class DStarLite {
   }
 
   // UpdateVertex with the new rhs: queued iff inconsistent.
+  // An underconsistent s made consistent stays queued (rhs = g): a raise
+  // may have left it out (raised_rhs()), and its pop offers its g.
   void set_rhs(std::uint32_t s, double value) noexcept {
-    if (value != g_[s]) {
-      if (heap_.push_or_update(s, key_of(s, g_[s], value), value) != Status::kOk) {
+    const std::uint32_t at = heap_.slot(s);
+    const bool keep = value == g_[s] && at != Queue::kAbsent && g_[s] < heap_.value_at(at);
+    if (value != g_[s] || keep) {
+      if (heap_.update_at(at, s, key_of(s, g_[s], value), value) != Status::kOk) {
         overflow_ = true;
         ++stats_.overflows;
       }
-    } else {
+    } else if (at != Queue::kAbsent) {
       heap_.remove(s);
     }
   }
@@ -455,53 +535,91 @@ class DStarLite {
   void expand_top() noexcept {
     const typename Queue::Entry top = heap_.top();
     const std::uint32_t u = top.id;
-    const double rhs_u = top.value;
+    double rhs_u = top.value;
     const Cell pu = graph_->point(u);
     const Key k_new = key_at(pu, g_[u], rhs_u);
     if (heap_.top_below(k_new)) {                 // top.key < k_new, on the stored integer key
       (void)heap_.update_at(0, u, k_new, rhs_u);  // already queued: cannot fail
       return;
     }
-    if (g_[u] > rhs_u) {
-      // overconsistent: settle u and offer it to its predecessors. One slot
-      // lookup per predecessor serves both the rhs read and the update.
-      g_[u] = rhs_u;
-      mark_changed(u);
-      heap_.pop_top();
-      const double gu = rhs_u;
-      graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
-        if (graph_->is_goal(p)) return;
-        const double candidate = c + gu;
-        const std::uint32_t at = heap_.slot(p);
-        const double gp = g_[p];
-        const double rhs_p = at == Queue::kAbsent ? gp : heap_.value_at(at);
-        if (!(candidate < rhs_p)) return;
-        if (candidate == gp) {
-          heap_.remove(p);  // consistent now
-          return;
+    if (!(g_[u] > rhs_u)) {
+      // underconsistent, or consistent (queued by a raise without being
+      // re-derived, or left queued by set_rhs()): the stored rhs is only
+      // known to be >= g, so re-derive it first
+      const double g_old = g_[u];
+      ++stats_.raise_units;
+      const bool goal = graph_->is_goal(u);
+      double r = goal ? 0.0 : kInfinity;
+      double r_raised = r;  // rhs once raised (raised_rhs())
+      if (kSymmetricGraph && !goal && skip_doomed()) {
+        // one scan for both: the successors that went through u are the
+        // predecessors continue_raise() queues (same edges, same costs)
+        for_each_finite_successor(u, [&](std::uint32_t t, double c, int /*move*/) {
+          const double gt = g_[t];
+          const double total = c + gt;
+          if (total < r) r = total;
+          if (!(total < r_raised)) return;
+          const std::uint32_t at = heap_.slot(t);
+          const double stored = at == Queue::kAbsent ? gt : heap_.value_at(at);
+          if (gt < stored || (stored == gt && gt == c + g_old)) return;
+          r_raised = total;
+        });
+      } else if (!goal) {
+        r = best_through_successors(u);
+        r_raised = r;
+      }
+      if (r > g_old) {
+        // raise u; without kSymmetricGraph and with skip_doomed(), its
+        // entry waits for continue_raise() to derive its rhs
+        g_[u] = kInfinity;
+        mark_changed(u);
+        raise_rhs_pending_ = !kSymmetricGraph && skip_doomed();
+        if (!raise_rhs_pending_) {
+          if (r_raised == kInfinity) {
+            heap_.pop_top();  // g = rhs = inf: consistent
+          } else {
+            (void)heap_.update_at(0, u, key_at(pu, kInfinity, r_raised), r_raised);
+          }
         }
-        const Key kp = key_at(MoveTable<Graph::kDims>::before(pu, move), gp, candidate);
-        if (heap_.update_at(at, p, kp, candidate) != Status::kOk) {
-          overflow_ = true;
-          ++stats_.overflows;
+        raising_ = true;
+        raise_u_ = u;
+        raise_g_old_ = g_old;
+        raise_done_ = 0;
+        return;
+      }
+      if (r < g_old || !skip_doomed()) {
+        if (r < g_old) {
+          (void)heap_.update_at(0, u, key_at(pu, g_old, r), r);
+        } else {
+          heap_.pop_top();  // consistent
         }
-      });
-      return;
+        return;
+      }
+      // consistent: a raise may have left it out (raised_rhs()), so it
+      // offers its g to its predecessors as a settled vertex does
+      rhs_u = g_old;
     }
-    // underconsistent: raise u, and re-derive every rhs that went through it
-    const double g_old = g_[u];
-    g_[u] = kInfinity;
+    // overconsistent: settle u and offer it to its predecessors. One slot
+    // lookup per predecessor serves both the rhs read and the update.
+    g_[u] = rhs_u;
     mark_changed(u);
-    ++stats_.raise_units;
-    if (!graph_->is_goal(u)) {
-      set_rhs(u, best_through_successors(u));
-    } else {
-      set_rhs(u, 0.0);
-    }
-    raising_ = true;
-    raise_u_ = u;
-    raise_g_old_ = g_old;
-    raise_done_ = 0;
+    heap_.pop_top();
+    const double gu = rhs_u;
+    graph_->for_each_predecessor(u, [&](std::uint32_t p, double c, int move) {
+      if (graph_->is_goal(p)) return;
+      const double candidate = c + gu;
+      const std::uint32_t at = heap_.slot(p);
+      const double gp = g_[p];
+      const double rhs_p = at == Queue::kAbsent ? gp : heap_.value_at(at);
+      if (!(candidate < rhs_p)) return;
+      // candidate == gp: consistent now, but it stays queued (rhs = g), so
+      // that its pop offers g to the raised vertices that left it out
+      const Key kp = key_at(MoveTable<Graph::kDims>::before(pu, move), gp, candidate);
+      if (heap_.update_at(at, p, kp, candidate) != Status::kOk) {
+        overflow_ = true;
+        ++stats_.overflows;
+      }
+    });
   }
 
   const Graph* graph_ = nullptr;
@@ -521,6 +639,7 @@ class DStarLite {
   bool resetting_ = false;
   std::uint32_t reset_next_ = 0;
   bool raising_ = false;  ///< an underconsistent expansion is half done
+  bool raise_rhs_pending_ = false;  ///< continue_raise() derives raise_u_'s rhs last
   std::uint32_t raise_u_ = 0;
   double raise_g_old_ = 0.0;
   std::uint32_t raise_done_ = 0;
