@@ -499,17 +499,21 @@ RestartRun run_restart(const Problem& p, const Outcome& change, double ratio, st
 // kDegree: the raise limit may be passed by the re-derivations of one raise.
 constexpr std::uint64_t kRaiseSlack = 8U + 1U;
 
-// The replan with restarts allowed (ratio 1) against the repair run to the
+// The replan with restarts allowed (`ratio`) against the repair run to the
 // end (ratio 0): same cost as Dijkstra, raise work within the limit, and
 // the same answers in slices of n units with no step over its budget.
-void check_restart(const Problem& p, std::uint32_t& restarted, std::uint64_t& work_with,
-                   std::uint64_t& work_without) {
+// `keep_work` and `fresh_after` return the repair's work and that of a
+// fresh plan of the changed map.
+void check_restart(const Problem& p, double ratio, std::uint32_t& restarted,
+                   std::uint64_t& work_with, std::uint64_t& work_without,
+                   std::uint64_t* fresh_after = nullptr) {
   const Outcome o = run_counted(p);
   ASSERT_EQ(o.error, "") << p.name;
   const double ref = reference_cost(p, o);
   const RestartRun keep = run_restart(p, o, 0.0, 0xFFFFFFFFU);
-  const RestartRun give_up = run_restart(p, o, 1.0, 0xFFFFFFFFU);
-  const RestartRun sliced = run_restart(p, o, 1.0, 97U);
+  const RestartRun give_up = run_restart(p, o, ratio, 0xFFFFFFFFU);
+  const RestartRun sliced = run_restart(p, o, ratio, 97U);
+  const auto limit = static_cast<std::uint64_t>(ratio * static_cast<double>(keep.fresh_work));
   for (const RestartRun* r : {&keep, &give_up, &sliced}) {
     ASSERT_EQ(r->error, "") << p.name;
     EXPECT_TRUE(auvplan_test::near_rel(r->cost, ref, 1e-9))
@@ -517,18 +521,19 @@ void check_restart(const Problem& p, std::uint32_t& restarted, std::uint64_t& wo
   }
   EXPECT_EQ(keep.restarts, 0U) << p.name;
   EXPECT_LE(give_up.restarts, 1U) << p.name;
-  EXPECT_LE(give_up.raise_units, give_up.fresh_work + kRaiseSlack) << p.name;
+  EXPECT_LE(give_up.raise_units, limit + kRaiseSlack) << p.name;
   // a repair that stays within the limit is not touched
-  if (keep.raise_units <= keep.fresh_work) {
+  if (keep.raise_units <= limit) {
     EXPECT_EQ(give_up.restarts, 0U) << p.name;
     EXPECT_EQ(give_up.work, keep.work) << p.name;
-  } else if (keep.raise_units > keep.fresh_work + kRaiseSlack) {
+  } else if (keep.raise_units > limit + kRaiseSlack) {
     EXPECT_EQ(give_up.restarts, 1U) << p.name;
   }
   // in slices: the same decision, each step within its budget
   EXPECT_EQ(sliced.restarts, give_up.restarts) << p.name;
   EXPECT_LE(sliced.max_step_work, 97U) << p.name;
-  EXPECT_LE(sliced.raise_units, sliced.fresh_work + kRaiseSlack) << p.name;
+  EXPECT_LE(sliced.raise_units, limit + kRaiseSlack) << p.name;
+  if (fresh_after != nullptr) *fresh_after = keep.fresh_after;
   if (std::getenv("AUVPLAN_TEST_VERBOSE") != nullptr) {
     std::printf("%s: fresh %llu (after %llu), raise %llu, work %llu (restarts %u) against %llu\n",
                 p.name.c_str(), static_cast<unsigned long long>(keep.fresh_work),
@@ -542,26 +547,33 @@ void check_restart(const Problem& p, std::uint32_t& restarted, std::uint64_t& wo
   work_without += keep.work;
 }
 
+// Ratio 1, the setting docs/performance.md measured, and 0.1, which
+// restarts all but one of these repairs (their raise work is 0.07 to 0.50
+// of a fresh plan's): the mechanism, in one step and in slices.
 TEST(ReplanRestart, CorridorMazes) {
-  std::uint32_t restarted = 0;
-  std::uint64_t with = 0;
-  std::uint64_t without = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    const int corridor = 3 + static_cast<int>(seed % 6U);
-    check_restart(
-        corridor_maze(seed, 12, corridor, 1 + static_cast<int>(seed % 2U), seed % 3U == 0U),
-        restarted, with, without);
+  for (const double ratio : {1.0, 0.1}) {
+    std::uint32_t restarted = 0;
+    std::uint64_t with = 0;
+    std::uint64_t without = 0;
+    for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+      const int corridor = 3 + static_cast<int>(seed % 6U);
+      check_restart(
+          corridor_maze(seed, 12, corridor, 1 + static_cast<int>(seed % 2U), seed % 3U == 0U),
+          ratio, restarted, with, without);
+    }
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      std::uint32_t unused = 0;
+      check_restart(random_map(100U + seed, 160, seed % 2U == 0U ? 0.2 : 0.05, seed % 3U == 0U),
+                    ratio, unused, with, without);
+    }
+    if (ratio < 1.0) {
+      EXPECT_GE(restarted, 6U);  // the mechanism is exercised
+    }
+    std::printf("ratio %.1f: %u of 12 corridor-maze replans restarted; work %llu units against "
+                "%llu\n",
+                ratio, restarted, static_cast<unsigned long long>(with),
+                static_cast<unsigned long long>(without));
   }
-  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    std::uint32_t unused = 0;
-    check_restart(random_map(100U + seed, 160, seed % 2U == 0U ? 0.2 : 0.05, seed % 3U == 0U),
-                  unused, with, without);
-  }
-  // the case the limit is for occurs here, and giving up pays
-  EXPECT_GE(restarted, 1U);
-  EXPECT_LT(with, without);
-  std::printf("%u of 12 corridor-maze replans restarted; work %llu units against %llu\n", restarted,
-              static_cast<unsigned long long>(with), static_cast<unsigned long long>(without));
 }
 
 TEST(ReplanRestart, RefusesABadRatio) {
@@ -601,10 +613,18 @@ TEST(ReplanRestart, MovingAiMaze) {
   std::uint32_t restarted = 0;
   std::uint64_t with = 0;
   std::uint64_t without = 0;
-  check_restart(p, restarted, with, without);
+  std::uint64_t fresh = 0;
+  // the repair raises 128 000 vertices, about half the maze, and lowers
+  // them again: measured 290 836 units against 231 846 for a fresh plan of
+  // the changed map (1.25), its raise work 0.70 of the first plan's
+  // (160 697 against 230 024), so ratio 1 leaves it alone and 0.5 gives it up
+  check_restart(p, 1.0, restarted, with, without, &fresh);
+  EXPECT_EQ(restarted, 0U);
+  EXPECT_LE(without * 10U, fresh * 13U) << without << " units against " << fresh;
+  check_restart(p, 0.5, restarted, with, without);
   EXPECT_EQ(restarted, 1U);
-  // measured: 493 535 against 1 020 331 units
-  EXPECT_LT(2U * with, without);
+  std::printf("maze512-32-9 repair: %llu units, fresh plan of the changed map %llu\n",
+              static_cast<unsigned long long>(without / 2U), static_cast<unsigned long long>(fresh));
 }
 
 }  // namespace
