@@ -361,7 +361,7 @@ class DStarLite {
       }
       if (stored == gp) {
         // consistent (or queued with rhs = g): underconsistent from now on
-        const Key kp = key_at(MoveTable<Graph::kDims>::before(pu, move), gp, kInfinity);
+        const Key kp = raise_key(MoveTable<Graph::kDims>::before(pu, move), gp, kInfinity);
         if (heap_.update_at(at, p, kp, kInfinity) != Status::kOk) {
           overflow_ = true;
           ++stats_.overflows;
@@ -390,7 +390,7 @@ class DStarLite {
     const std::uint32_t at = heap_.slot(u);
     if (r == kInfinity) {
       if (at != Queue::kAbsent) heap_.remove(u);  // g = rhs = inf: consistent
-    } else if (heap_.update_at(at, u, key_at(pu, kInfinity, r), r) != Status::kOk) {
+    } else if (heap_.update_at(at, u, raise_key(pu, kInfinity, r), r) != Status::kOk) {
       overflow_ = true;
       ++stats_.overflows;
     }
@@ -428,10 +428,17 @@ class DStarLite {
   }
   // The same key from the state's grid cell (the heuristic is a function of
   // cells; point() costs two divisions, so the loop derives it instead).
-  Key key_at(const Cell& pt, double g, double rhs) const noexcept {
+  [[gnu::always_inline]] Key key_at(const Cell& pt, double g, double rhs) const noexcept {
     const double m = g < rhs ? g : rhs;
     const double scale = g > rhs ? over_scale_ : kHeuristicShrink;
     return Key{m + graph_->heuristic(start_point_, pt) * scale + km_, m};
+  }
+
+  // key_at() for the raise path, out of line: inlined there as well, it
+  // made GCC stop inlining the heuristic into the lowering loop (+4 %
+  // instructions on a first plan).
+  [[gnu::noinline]] Key raise_key(const Cell& pt, double g, double rhs) const noexcept {
+    return key_at(pt, g, rhs);
   }
 
   // The heuristic in the keys, and in k_m, is scaled by 1 - 2^-26. With the
@@ -578,7 +585,7 @@ class DStarLite {
           if (r_raised == kInfinity) {
             heap_.pop_top();  // g = rhs = inf: consistent
           } else {
-            (void)heap_.update_at(0, u, key_at(pu, kInfinity, r_raised), r_raised);
+            (void)heap_.update_at(0, u, raise_key(pu, kInfinity, r_raised), r_raised);
           }
         }
         raising_ = true;
@@ -589,7 +596,7 @@ class DStarLite {
       }
       if (r < g_old || !skip_doomed()) {
         if (r < g_old) {
-          (void)heap_.update_at(0, u, key_at(pu, g_old, r), r);
+          (void)heap_.update_at(0, u, raise_key(pu, g_old, r), r);
         } else {
           heap_.pop_top();  // consistent
         }
