@@ -68,6 +68,7 @@ struct Spec {
   int repeats = 5;
   bool scenarios = true;  ///< b and c as well as a (the scaling curve runs a only)
   bool slices = true;     ///< step(n) slice times
+  double restart_ratio = 0.0;  ///< PlannerConfig::replan_restart_ratio (--restart-ratio)
 };
 
 struct Scenario {
@@ -201,6 +202,7 @@ class Runner {
   bool setup(Result& r) {
     cfg_.dims = spec_.dims;
     cfg_.corner_cutting = spec_.corner_cutting;
+    cfg_.replan_restart_ratio = spec_.restart_ratio;
     std::vector<std::uint8_t> map;
     if (!spec_.movingai.empty()) {
       if (!read_movingai(spec_.movingai, cfg_.dims, map, start_, goal_)) {
@@ -482,6 +484,7 @@ struct Options {
   bool peers = false;
   std::string peers_dir = AUVPLAN_MOVINGAI_DEFAULT_DIR "/../peers";
   int repeats = 0;  ///< 0: per workload default
+  double restart_ratio = 0.0;  ///< --restart-ratio
 };
 
 std::string dims_name(const Dims& d, int dim) {
@@ -1042,6 +1045,7 @@ void usage() {
   std::printf(
       "usage: auvplan bench [--quick] [--json FILE] [--filter SUBSTR] [--repeats N]\n"
       "                     [--no-scaling | --scaling-only] [--movingai-dir DIR]\n"
+      "                     [--restart-ratio R]\n"
       "       auvplan bench --footprint\n"
       "\n"
       "Times first plans and three kinds of replan on seeded random 2D/3D grids\n"
@@ -1059,6 +1063,8 @@ void usage() {
       "  --repeats N      N repeats per workload instead of the defaults (5; 3 for\n"
       "                   maps over 1M cells and 3D lattice; medians are reported)\n"
       "  --no-scaling     skip the scaling curve\n"
+      "  --restart-ratio R  PlannerConfig::replan_restart_ratio of the planners\n"
+      "                   (default 0, the planner's default)\n"
       "  --scaling-only   only the scaling curve\n"
       "  --movingai-dir DIR  folder with maze512-32-9.map (default: %s);\n"
       "                   without it that workload is skipped with a note\n"
@@ -1096,6 +1102,8 @@ int bench_command(const std::vector<std::string>& args) {
       o.filter = args[++i];
     } else if (a == "--repeats" && has_next) {
       o.repeats = std::atoi(args[++i].c_str());
+    } else if (a == "--restart-ratio" && has_next) {
+      o.restart_ratio = std::atof(args[++i].c_str());
     } else if (a == "--movingai-dir" && has_next) {
       o.movingai_dir = args[++i];
     } else if (a == "--peers") {
@@ -1130,7 +1138,8 @@ int bench_command(const std::vector<std::string>& args) {
   std::vector<Result> work, scaling;
   if (o.workloads) {
     print_header();
-    for (const Spec& s : workload_set(o)) {
+    for (Spec s : workload_set(o)) {
+      s.restart_ratio = o.restart_ratio;
       work.push_back(run_spec(s));
       print_row(work.back());
       if (!work.back().ok) ++failed;

@@ -61,9 +61,11 @@ struct SearchStats {
   /// over all restarts.
   std::uint32_t queue_high_water = 0;
   std::uint32_t overflows = 0;  ///< insertions refused by a full queue
-  /// Work a search from scratch never does, since init: underconsistent
-  /// expansions (raises) and the re-derivations of the predecessors whose
-  /// rhs went through a raised vertex, one unit each.
+  /// Work a search from scratch never does, since init, one unit each:
+  /// underconsistent expansions (raises, and pops of vertices a raise
+  /// queued that turn out consistent), the re-derivations of the
+  /// overconsistent predecessors whose rhs went through a raised vertex,
+  /// and (graphs without kSymmetric) the raised vertex's own rhs.
   std::uint64_t raise_units = 0;
 };
 
@@ -519,9 +521,9 @@ class DStarLite {
     });
   }
 
-  // UpdateVertex with the new rhs: queued iff inconsistent.
-  // An underconsistent s made consistent stays queued (rhs = g): a raise
-  // may have left it out (raised_rhs()), and its pop offers its g.
+  // UpdateVertex with the new rhs: queued iff inconsistent, except that an
+  // underconsistent s made consistent stays queued (rhs = g): a raise may
+  // have left it out (raised_rhs()), and its pop offers its g.
   void set_rhs(std::uint32_t s, double value) noexcept {
     const std::uint32_t at = heap_.slot(s);
     const bool keep = value == g_[s] && at != Queue::kAbsent && g_[s] < heap_.value_at(at);

@@ -66,9 +66,11 @@ struct PlannerConfig {
   /// (SearchStats::raise_units since the search was last consistent: work
   /// a fresh search never does) exceeds this many times the search work of
   /// the last fresh plan (Stats::fresh_plan_work), at least one unit. 0
-  /// (the default) never restarts: 1 halves the worst replan measured (the
-  /// Moving AI maze, 2.84 -> 1.71 fresh plans) but made some small replans
-  /// costlier (docs/performance.md), so it is the user's choice. Paths and
+  /// (the default) never restarts. 1 halved the worst replan measured
+  /// before raises got cheaper (the Moving AI maze, 2.84 -> 1.71 fresh
+  /// plans); now that repair stays under it (raise work 0.70 of a fresh
+  /// plan, 1.54 fresh plans in all), and some small replans just past the
+  /// limit cost more (docs/performance.md), so it is the user's choice. Paths and
   /// costs do not depend on it. init() refuses a negative or non-finite
   /// value with kInvalidArgument.
   double replan_restart_ratio = 0.0;
