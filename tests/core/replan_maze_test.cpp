@@ -569,10 +569,11 @@ TEST(ReplanRestart, CorridorMazes) {
     if (ratio < 1.0) {
       EXPECT_GE(restarted, 6U);  // the mechanism is exercised
     }
-    std::printf("ratio %.1f: %u of 12 corridor-maze replans restarted; work %llu units against "
-                "%llu\n",
-                ratio, restarted, static_cast<unsigned long long>(with),
-                static_cast<unsigned long long>(without));
+    std::printf(
+        "ratio %.1f: %u of 12 corridor-maze replans restarted; work %llu units against "
+        "%llu\n",
+        ratio, restarted, static_cast<unsigned long long>(with),
+        static_cast<unsigned long long>(without));
   }
 }
 
@@ -624,7 +625,8 @@ TEST(ReplanRestart, MovingAiMaze) {
   check_restart(p, 0.5, restarted, with, without);
   EXPECT_EQ(restarted, 1U);
   std::printf("maze512-32-9 repair: %llu units, fresh plan of the changed map %llu\n",
-              static_cast<unsigned long long>(without / 2U), static_cast<unsigned long long>(fresh));
+              static_cast<unsigned long long>(without / 2U),
+              static_cast<unsigned long long>(fresh));
 }
 
 }  // namespace

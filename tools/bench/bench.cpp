@@ -66,8 +66,8 @@ struct Spec {
   std::string movingai;  ///< .map path, empty for a random map
   Mode mode = Mode::kPlain;
   int repeats = 5;
-  bool scenarios = true;  ///< b and c as well as a (the scaling curve runs a only)
-  bool slices = true;     ///< step(n) slice times
+  bool scenarios = true;       ///< b and c as well as a (the scaling curve runs a only)
+  bool slices = true;          ///< step(n) slice times
   double restart_ratio = 0.0;  ///< PlannerConfig::replan_restart_ratio (--restart-ratio)
 };
 
@@ -483,7 +483,7 @@ struct Options {
   std::string movingai_dir = AUVPLAN_MOVINGAI_DEFAULT_DIR;
   bool peers = false;
   std::string peers_dir = AUVPLAN_MOVINGAI_DEFAULT_DIR "/../peers";
-  int repeats = 0;  ///< 0: per workload default
+  int repeats = 0;             ///< 0: per workload default
   double restart_ratio = 0.0;  ///< --restart-ratio
 };
 

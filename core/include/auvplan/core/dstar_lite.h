@@ -647,7 +647,7 @@ class DStarLite {
   bool ready_ = false;
   bool resetting_ = false;
   std::uint32_t reset_next_ = 0;
-  bool raising_ = false;  ///< an underconsistent expansion is half done
+  bool raising_ = false;            ///< an underconsistent expansion is half done
   bool raise_rhs_pending_ = false;  ///< continue_raise() derives raise_u_'s rhs last
   std::uint32_t raise_u_ = 0;
   double raise_g_old_ = 0.0;
