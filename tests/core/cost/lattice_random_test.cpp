@@ -25,13 +25,39 @@ struct Tally {
   int no_paths = 0;
   int moves = 0;
   int failures = 0;
+  int mid_changes = 0;  ///< map events between the slices of a replan
 };
+
+// Plans in slices of 1, 2 or 7 units, and after some slices that leave the
+// replan unfinished applies a map event to every planner and reference of
+// `world` (at most 3 per plan): a change in the middle of a repair, raises
+// half done included.
+template <int kDim, class P>
+Status plan_with_changes(P& planner, World<kDim>& world, CostRng& rng, int n, int& applied) {
+  static constexpr std::uint32_t kTiny[] = {1, 2, 7};
+  Status st = Status::kInProgress;
+  int changes = 0;
+  for (std::uint32_t i = 0; st == Status::kInProgress && i < 100000000U; ++i) {
+    const std::uint32_t k = kTiny[(i + static_cast<std::uint32_t>(n)) % 3U];
+    st = planner.step(k);
+    EXPECT_LE(planner.stats().search.last_step_work, k);
+    if (planner.stats().search.last_step_work > k) break;
+    if (st == Status::kInProgress && changes < 3 && rng.chance(0.01)) {
+      ++changes;
+      ++applied;
+      (void)random_map_event(world, rng);
+    }
+  }
+  return st;
+}
 
 template <int kDim, bool kLattice>
 bool check_planner(CorePlanner<kDim, kLattice>& planner, const ref::LatticeReference& reference,
-                   const World<kDim>& world, bool with_turn, const std::string& where, Tally& tally,
-                   bool& path_ok) {
-  const Status st = sliced_plan(*planner, tally.checks);
+                   World<kDim>& world, bool with_turn, const std::string& where, Tally& tally,
+                   bool& path_ok, CostRng* changes = nullptr) {
+  const Status st = changes != nullptr ? plan_with_changes(*planner, world, *changes, tally.checks,
+                                                           tally.mid_changes)
+                                       : sliced_plan(*planner, tally.checks);
   const ref::P3 start = to_ref(world.start());
   const ref::P3 goal = to_ref(world.goal());
   const int heading = world.ref_heading();
@@ -65,7 +91,8 @@ bool check_planner(CorePlanner<kDim, kLattice>& planner, const ref::LatticeRefer
 
 template <int kDim>
 void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events, Tally& tally,
-                auvplan::DistanceMetric metric = auvplan::DistanceMetric::kCentre) {
+                auvplan::DistanceMetric metric = auvplan::DistanceMetric::kCentre,
+                bool mid_changes = false) {
   for (int i = 0; i < scenarios; ++i) {
     const std::uint64_t seed = base_seed + static_cast<std::uint64_t>(i);
     Spec spec = random_spec(seed, kDim, i, max_side);
@@ -92,7 +119,7 @@ void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events
       bool lattice_path = false;
       bool plain_path = false;
       const bool a = check_planner(world.lattice(), world.ref(), world, true, "[lattice] " + where,
-                                   tally, lattice_path);
+                                   tally, lattice_path, mid_changes ? &rng : nullptr);
       const bool b = check_planner(world.plain(), world.ref_k0(), world, false,
                                    "[plain k=0] " + where, tally, plain_path);
       if (!a || !b) {
@@ -131,6 +158,19 @@ TEST(CostLatticeRandom, TwoD) {
   run_family<2>(0xC0570002ULL, 300, 20, 12, t);
   std::cout << "[figures] lattice_random dim=2 scenarios=300 checks=" << t.checks
             << " no_path=" << t.no_paths << " moves=" << t.moves << "\n";
+}
+
+// Map events between the slices of the lattice planner's replans (the
+// plain planner then replans after them): the raise path's state (vertices
+// queued for a raise, a raised vertex's rhs without them) across changes.
+TEST(CostLatticeRandomSmoke, ChangesBetweenSlices) {
+  Tally t;
+  run_family<2>(0x511CE002ULL, 40, 14, 8, t, auvplan::DistanceMetric::kCentre, true);
+  run_family<3>(0x511CE003ULL, 10, 6, 6, t, auvplan::DistanceMetric::kCentre, true);
+  EXPECT_GT(t.checks, 100);
+  EXPECT_GT(t.mid_changes, 50);
+  std::cout << "[figures] lattice_random changes between slices: checks=" << t.checks
+            << " mid_changes=" << t.mid_changes << "\n";
 }
 
 TEST(CostLatticeRandom, ThreeD) {
