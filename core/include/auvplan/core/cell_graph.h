@@ -29,6 +29,9 @@ class CellGraph {
   /// D* Lite's searches from scratch sweep with an unordered queue
   /// (DStarLite::kSweeps) with the length cost.
   static constexpr bool kSweep = std::is_same_v<Cost, LengthCost<kDim>>;
+  /// c(s,t) == c(t,s) for every move (DStarLite::kSymmetricGraph): the
+  /// length is, the full cost (threat at the cells, current) is not.
+  static constexpr bool kSymmetric = std::is_same_v<Cost, LengthCost<kDim>>;
   static constexpr std::uint64_t states_for(std::uint64_t cells) noexcept { return cells; }
   static constexpr int kNoHeading = kMoves;
 
