@@ -27,8 +27,9 @@ class CellGraph {
   /// docs/performance.md), others in an IndexedHeap.
   static constexpr bool kBucketQueue = kDim == 3 && std::is_same_v<Cost, LengthCost<3>>;
   /// D* Lite's searches from scratch sweep with an unordered queue
-  /// (DStarLite::kSweeps) with the length cost.
-  static constexpr bool kSweep = std::is_same_v<Cost, LengthCost<kDim>>;
+  /// (DStarLite::kSweeps): measured faster with every cost
+  /// (docs/performance.md).
+  static constexpr bool kSweep = true;
   /// c(s,t) == c(t,s) for every move (DStarLite::kSymmetricGraph): the
   /// length is, the full cost (threat at the cells, current) is not.
   static constexpr bool kSymmetric = std::is_same_v<Cost, LengthCost<kDim>>;

@@ -19,6 +19,9 @@ class LatticeGraph {
   static constexpr int kMoves = GridType::kMoves;
   static constexpr int kHeadings = kMoves + 1;
   static constexpr int kNoHeading = kMoves;
+  /// D* Lite's searches from scratch sweep with an unordered queue
+  /// (DStarLite::kSweeps; docs/performance.md).
+  static constexpr bool kSweep = true;
 
   LatticeGraph(const GridType& grid, const Cost& cost) noexcept : grid_(&grid), cost_(&cost) {}
 
