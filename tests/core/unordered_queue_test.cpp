@@ -174,7 +174,7 @@ void run_unordered(Rng& rng, Q& q, std::map<std::uint32_t, Item>& twin, std::uin
 template <class Q>
 class UnorderedQueue : public ::testing::Test {};
 using Queues = ::testing::Types<IndexedHeap, BucketQueue>;
-TYPED_TEST_SUITE(UnorderedQueue, Queues);
+TYPED_TEST_SUITE(UnorderedQueue, Queues, ::testing::internal::DefaultNameGenerator);
 
 TYPED_TEST(UnorderedQueue, SweepThenOrderedHeapMatchesTwin) {
   for (std::uint32_t seed = 1; seed <= 60; ++seed) {
