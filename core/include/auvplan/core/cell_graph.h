@@ -41,6 +41,10 @@ class CellGraph {
     return cell;
   }
   [[nodiscard]] std::uint32_t cell_of(std::uint32_t s) const noexcept { return s; }
+  /// Not a state (LatticeGraph's compressed storage has absent ones; here
+  /// every cell is a state). The cell of a path entry. O(1).
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFU;
+  static constexpr std::uint32_t storage_cell_of(std::uint32_t s) noexcept { return s; }
   [[nodiscard]] int heading_of(std::uint32_t /*s*/) const noexcept { return kNoHeading; }
   [[nodiscard]] std::uint32_t goal() const noexcept { return goal_; }
 

@@ -80,6 +80,18 @@ struct PlannerConfig {
   /// again; the path is the same either way. false extracts every cell
   /// (a from-scratch baseline has nothing to reuse).
   bool reuse_path_suffix = true;
+  /// Lattice mode: 0 (the default) gives every storage cell its kHeadings
+  /// search states up front (dense). n > 0 keeps a pool of n cell blocks
+  /// instead (at least 2, dense if n covers every storage cell): a cell
+  /// gets its states when the search first reaches it, and D* Lite's g and
+  /// position index are sized for n cells, not the map. The search and its
+  /// answers are the same; a plan that needs more than n cells fails like
+  /// a full queue (a replan restarts by itself, a fresh plan returns
+  /// kCapacityExceeded; Stats::lattice_cells_peak is the mark to size
+  /// from). The queue's default is still 2/3 of the states: set
+  /// queue_capacity from Stats::queue_peak too (docs/performance.md has a
+  /// 128^3 example). Ignored in plain mode.
+  std::uint32_t lattice_cells = 0;
 };
 
 /// How GridPlanner::sizing() picks the queue and path capacities.
@@ -189,6 +201,11 @@ class GridPlanner {
     /// path (PlannerConfig::reuse_path_suffix), since init.
     std::uint64_t path_extracted = 0;
     std::uint64_t path_reused = 0;
+    /// Lattice mode: cell blocks of the pool (PlannerConfig::lattice_cells;
+    /// every storage cell when dense) and the most in use at once since
+    /// init(), over every restart. Updated in O(1) per step().
+    std::uint32_t lattice_cells = 0;
+    std::uint32_t lattice_cells_peak = 0;
   };
 
   /// A configuration and its arena size.
@@ -230,10 +247,21 @@ class GridPlanner {
                                   : default_path_capacity(GridType::storage_cells(cfg.dims));
   }
 
-  /// Search states for `cfg`, or 0 when they would not fit 32-bit indices.
+  /// Search states for `cfg`, or 0 when they would not fit 32-bit indices
+  /// (lattice mode: the dense count must fit, for the path's ids).
   static constexpr std::uint32_t states_for(const PlannerConfig& cfg) noexcept {
-    const std::uint64_t n = Graph::states_for(GridType::storage_cells(cfg.dims));
-    return n < 0xFFFFFFF0ULL ? static_cast<std::uint32_t>(n) : 0U;
+    const std::uint64_t cells = GridType::storage_cells(cfg.dims);
+    const std::uint64_t n = Graph::states_for(cells);
+    if (!(n < 0xFFFFFFF0ULL)) return 0U;
+    const std::uint64_t blocks = lattice_blocks_for(cfg);
+    return static_cast<std::uint32_t>(blocks < cells ? Graph::states_for(blocks) : n);
+  }
+  /// Lattice mode: the cell blocks of the pool (PlannerConfig::lattice_cells,
+  /// at least 2), or every storage cell when dense. O(1).
+  static constexpr std::uint64_t lattice_blocks_for(const PlannerConfig& cfg) noexcept {
+    const std::uint64_t cells = GridType::storage_cells(cfg.dims);
+    if (!kLattice || cfg.lattice_cells == 0 || cfg.lattice_cells >= cells) return cells;
+    return cfg.lattice_cells < 2U ? 2U : cfg.lattice_cells;
   }
   static constexpr std::uint32_t queue_capacity_for(const PlannerConfig& cfg) noexcept {
     // lattice states enter the queue in bundles of one per heading
@@ -259,10 +287,22 @@ class GridPlanner {
            Search::bytes_required(states_for(cfg), queue_capacity_for(cfg)) +
            2U * arena_bytes_for<std::uint32_t>(path_capacity_for(cfg)) +
            arena_bytes_for<std::uint64_t>(dirty_words_for(cfg)) * (kLattice ? 1U : 2U) +
-           arena_bytes_for<std::uint32_t>(dirty_capacity_for(cfg));
+           arena_bytes_for<std::uint32_t>(dirty_capacity_for(cfg)) + graph_bytes(cfg);
   }
 
   GridPlanner() noexcept : graph_(grid_, cost_) {}
+
+ private:
+  static constexpr std::size_t graph_bytes(const PlannerConfig& cfg) noexcept {
+    if constexpr (kLattice) {
+      const std::uint64_t cells = GridType::storage_cells(cfg.dims);
+      return Graph::bytes_required(cells, static_cast<std::uint32_t>(lattice_blocks_for(cfg)));
+    } else {
+      return 0;
+    }
+  }
+
+ public:
   GridPlanner(const GridPlanner&) = delete;
   GridPlanner& operator=(const GridPlanner&) = delete;
 
@@ -285,9 +325,14 @@ class GridPlanner {
     if (st != Status::kOk) return st;
     st = cost_.init(arena, grid_, params);
     if (st != Status::kOk) return st;
+    if constexpr (kLattice) {
+      st = graph_.init(arena, static_cast<std::uint32_t>(lattice_blocks_for(cfg)));
+      if (st != Status::kOk) return st;
+    }
     st = search_.init(arena, graph_, queue_capacity_for(cfg));
     if (st != Status::kOk) return st;
     stats_ = Stats{};
+    if constexpr (kLattice) stats_.lattice_cells = graph_.block_capacity();
     stats_.path_capacity = path_capacity_for(cfg);
     path_ = arena.take<std::uint32_t>(stats_.path_capacity);
     back_ = arena.take<std::uint32_t>(stats_.path_capacity);
@@ -362,13 +407,11 @@ class GridPlanner {
     if (!grid_.in_bounds(start)) return Status::kOutOfRange;
     if (heading < 0 || heading > kNoHeading) return Status::kInvalidArgument;
     const std::uint32_t cell = grid_.index(start);
-    const std::uint32_t s = graph_.state(cell, kLattice ? heading : kNoHeading);
-    if (has_start_ && s == start_ && cell == start_cell_ && heading == start_heading_plain_) {
+    if (has_start_ && cell == start_cell_ && heading == start_heading_plain_) {
       return Status::kOk;  // nothing moved
     }
     start_cell_ = cell;
     start_heading_plain_ = heading;
-    start_ = s;
     invalidate_path();
     if (!has_start_) {
       has_start_ = true;
@@ -376,6 +419,11 @@ class GridPlanner {
       return Status::kOk;
     }
     if (live_) {
+      start_ = start_state();
+      if (start_ == Graph::kNone) {  // lattice pool full: plan afresh
+        recover();
+        return Status::kOk;
+      }
       search_.set_start(start_);
       if (consistent_once_) fresh_ = false;  // a replan from here on
     }
@@ -502,6 +550,8 @@ class GridPlanner {
     failed_ = false;
     reuse_valid_ = false;  // the reset changes every g without marks
     if (has_goal_ && has_start_) {
+      if constexpr (kLattice) graph_.reset_blocks();  // the reset clears every id's g
+      start_ = start_state();  // fits: the pool was just emptied
       search_.restart(start_);  // also lifts the raise limit
       live_ = true;
       fresh_ = true;
@@ -570,7 +620,7 @@ class GridPlanner {
     return path_[k];
   }
   [[nodiscard]] Cell path_cell(std::uint32_t k) const noexcept {
-    return grid_.cell(graph_.cell_of(path_index(k)));
+    return grid_.cell(Graph::storage_cell_of(path_index(k)));
   }
   /// The cost of the path the search found (kInfinity if none).
   [[nodiscard]] double start_cost() const noexcept { return search_.start_cost(); }
@@ -579,6 +629,39 @@ class GridPlanner {
  private:
   static std::int32_t max0(std::int32_t v) noexcept { return v < 0 ? 0 : v; }
   static std::int32_t min_(std::int32_t a, std::int32_t b) noexcept { return a < b ? a : b; }
+
+  // The search id of the vehicle's state (its cell's lattice block acquired
+  // first), or Graph::kNone when the pool is full. O(1).
+  std::uint32_t start_state() const noexcept {
+    if constexpr (kLattice) {
+      return graph_.acquire_state(start_cell_, start_heading_plain_);
+    } else {
+      return graph_.state(start_cell_, kNoHeading);
+    }
+  }
+  // Whether the lattice pool refused a block since the last restart.
+  bool graph_overflowed() const noexcept {
+    if constexpr (kLattice) {
+      return graph_.overflowed();
+    } else {
+      return false;
+    }
+  }
+  // The search id of (cell, heading) for a re-derivation, kNone when it
+  // needs none: a lattice cell without a block is at g = rhs = inf in
+  // every heading, and its rhs stays inf unless a successor cell has a
+  // block (only those can have a finite g); then it gets one. O(kMoves).
+  std::uint32_t rederive_state(std::uint32_t cell, int h) const noexcept {
+    if constexpr (kLattice) {
+      if (!graph_.compressed() || graph_.has_block(cell)) return graph_.state(cell, h);
+      for (int d = 0; d < GridType::kMoves; ++d) {
+        if (graph_.has_block(grid_.neighbour(cell, d))) return graph_.acquire_state(cell, h);
+      }
+      return Graph::kNone;
+    } else {
+      return graph_.state(cell, h);
+    }
+  }
 
   bool field_pending() const noexcept {
     if constexpr (kQueuedField) {
@@ -594,7 +677,7 @@ class GridPlanner {
     invalidate_path();
     if (!failed_) return;
     failed_ = false;
-    if (search_.overflowed()) restart();
+    if (search_.overflowed() || graph_overflowed()) restart();
   }
   void invalidate_path() noexcept {
     path_current_ = false;
@@ -643,7 +726,8 @@ class GridPlanner {
       if (!w.afford(cost)) return false;
       w.charge(cost);
       if (searching) ++stats_.rederived;
-      if (searching && search_.state_changed(graph_.state(cur_cell_, cur_h_))) {
+      const std::uint32_t s = searching ? rederive_state(cur_cell_, cur_h_) : Graph::kNone;
+      if (s != Graph::kNone && search_.state_changed(s)) {
         fresh_ = false;
         invalidate_path();
       }
@@ -739,9 +823,16 @@ class GridPlanner {
       if (path_current_) return last_result_;
       if (!ext_active_) {
         const std::uint64_t used0 = w.used;
-        const Status st = search_.run(w);
+        Status st = search_.run(w);
         restart_work_ += w.used - used0;
         const std::uint32_t work = stats_.search.last_step_work;
+        if constexpr (kLattice) {
+          if (graph_.blocks_peak() > stats_.lattice_cells_peak) {
+            stats_.lattice_cells_peak = graph_.blocks_peak();
+          }
+        }
+        // a refused lattice block voids the search like a full queue
+        if (graph_overflowed()) st = Status::kCapacityExceeded;
         expansions += search_.stats().last_step_expansions;
         stats_.search = search_.stats();
         stats_.search.last_step_work = work;
@@ -937,7 +1028,7 @@ class GridPlanner {
       }
       if (!w.afford(kUnit)) return false;
       w.charge(kUnit);
-      back_[ext_n_++] = ext_s_;
+      back_[ext_n_++] = path_entry(ext_s_);
       ++ext_fresh_;
       ++stats_.path_extracted;
       if (ext_n_ > stats_.path_peak) stats_.path_peak = ext_n_;
@@ -961,6 +1052,16 @@ class GridPlanner {
       }
       ext_s_ = next;
       ext_heading_ = move;
+    }
+  }
+
+  // What the path holds for search id s: its dense id (cell x kHeadings +
+  // heading in lattice mode), which outlives a restart of the pool. O(1).
+  std::uint32_t path_entry(std::uint32_t s) const noexcept {
+    if constexpr (kLattice) {
+      return graph_.storage_state(s);
+    } else {
+      return s;
     }
   }
 
