@@ -57,6 +57,8 @@ auvplan_core_test(core_planner_random_test planner_random_test.cpp)
 # Path extraction with suffix reuse against the same planner without it.
 auvplan_core_test(core_path_reuse_test path_reuse_test.cpp)
 auvplan_core_test(core_free_space_test free_space_test.cpp)
+# Compressed lattice storage against the dense one, and a pool too small.
+auvplan_core_test(core_lattice_storage_test lattice_storage_test.cpp)
 auvplan_core_test(core_indexed_heap_test indexed_heap_test.cpp)
 auvplan_core_test(core_bucket_queue_test bucket_queue_test.cpp)
 auvplan_core_test(core_unordered_queue_test unordered_queue_test.cpp)

@@ -38,6 +38,8 @@ auvplan_gtest_add(cost_test cost.cost_lattice_random_smoke "CostLatticeRandomSmo
 set_tests_properties(cost.cost_lattice_random_smoke PROPERTIES LABELS "cost")
 auvplan_gtest_add(cost_test cost.cost_lattice_random_boundary "CostLatticeRandomBoundary.*")
 set_tests_properties(cost.cost_lattice_random_boundary PROPERTIES LABELS "cost")
+auvplan_gtest_add(cost_test cost.cost_lattice_random_compressed "CostLatticeRandomCompressed.*")
+set_tests_properties(cost.cost_lattice_random_compressed PROPERTIES LABELS "cost")
 auvplan_cost_test(cost_greedy_test greedy_test.cpp)
 auvplan_cost_test(cost_heuristic_bound_test heuristic_bound_test.cpp)
 auvplan_cost_test(cost_distance_field_test distance_field_test.cpp)

@@ -58,6 +58,8 @@ struct Spec {
   double density = 0.1;
   std::uint64_t seed = 0;
   bool rederive_on_current_change = false;  ///< PlannerConfig's option
+  /// The lattice planner's PlannerConfig::lattice_cells (0: dense storage).
+  std::uint32_t lattice_cells = 0;
 
   std::string describe() const {
     const auvplan::CostParams& p = params;
@@ -239,7 +241,9 @@ class World {
     cfg.rederive_on_current_change = spec_.rederive_on_current_change;
     auvplan::CostParams k0 = spec_.params;
     k0.k = 0.0;
-    if (lattice && lattice_.init(cfg, spec_.params) != auvplan::Status::kOk) return false;
+    auvplan::PlannerConfig lattice_cfg = cfg;
+    lattice_cfg.lattice_cells = spec_.lattice_cells;
+    if (lattice && lattice_.init(lattice_cfg, spec_.params) != auvplan::Status::kOk) return false;
     if (plain_k0 && plain_.init(cfg, k0) != auvplan::Status::kOk) return false;
     if (greedy) {
       auvplan::CostParams g = spec_.params;

@@ -89,14 +89,21 @@ bool check_planner(CorePlanner<kDim, kLattice>& planner, const ref::LatticeRefer
   return good;
 }
 
+// compressed: the lattice planner keeps its states in a pool of cell blocks
+// (PlannerConfig::lattice_cells) one short of the storage cells, so that
+// the pool is in use but never full (border cells never get a block).
 template <int kDim>
 void run_family(std::uint64_t base_seed, int scenarios, int max_side, int events, Tally& tally,
                 auvplan::DistanceMetric metric = auvplan::DistanceMetric::kCentre,
-                bool mid_changes = false) {
+                bool mid_changes = false, bool compressed = false) {
   for (int i = 0; i < scenarios; ++i) {
     const std::uint64_t seed = base_seed + static_cast<std::uint64_t>(i);
     Spec spec = random_spec(seed, kDim, i, max_side);
     spec.params.distance = metric;
+    if (compressed) {
+      using G = auvplan::Grid<kDim>;
+      spec.lattice_cells = static_cast<std::uint32_t>(G::storage_cells(spec.dims)) - 1U;
+    }
     CostRng rng(seed * 7919U + 17U);
     World<kDim> world(spec);
     ASSERT_TRUE(world.setup(rng, true, true, false)) << spec.describe();
@@ -151,6 +158,18 @@ TEST(CostLatticeRandomBoundary, TwoAndThreeD) {
   run_family<2>(0xB0DA5002ULL, 24, 12, 8, t, auvplan::DistanceMetric::kBoundary);
   run_family<3>(0xB0DA5003ULL, 9, 5, 6, t, auvplan::DistanceMetric::kBoundary);
   EXPECT_GT(t.checks, 100);
+}
+
+// The smoke families again with compressed lattice storage: the same
+// reference optima (the search is the same, only its ids differ).
+TEST(CostLatticeRandomCompressed, TwoAndThreeD) {
+  Tally t;
+  run_family<2>(0x5A0E0002ULL, 24, 12, 8, t, auvplan::DistanceMetric::kCentre, false, true);
+  run_family<3>(0x5A0E0003ULL, 9, 5, 6, t, auvplan::DistanceMetric::kCentre, false, true);
+  run_family<3>(0xC0570003ULL, 30, 8, 10, t, auvplan::DistanceMetric::kCentre, false, true);
+  // and with map events between the slices of a repair
+  run_family<2>(0x511CE002ULL, 20, 14, 8, t, auvplan::DistanceMetric::kCentre, true, true);
+  EXPECT_GT(t.checks, 300);
 }
 
 TEST(CostLatticeRandom, TwoD) {

@@ -649,11 +649,13 @@ class GridPlanner {
   }
   // The search id of (cell, heading) for a re-derivation, kNone when it
   // needs none: a lattice cell without a block is at g = rhs = inf in
-  // every heading, and its rhs stays inf unless a successor cell has a
-  // block (only those can have a finite g); then it gets one. O(kMoves).
+  // every heading, and its rhs stays inf if it is blocked or no successor
+  // cell has a block (only those can have a finite g); else it gets one.
+  // O(kMoves).
   std::uint32_t rederive_state(std::uint32_t cell, int h) const noexcept {
     if constexpr (kLattice) {
       if (!graph_.compressed() || graph_.has_block(cell)) return graph_.state(cell, h);
+      if (grid_.blocked(cell)) return Graph::kNone;  // no successors (border cells too)
       for (int d = 0; d < GridType::kMoves; ++d) {
         if (graph_.has_block(grid_.neighbour(cell, d))) return graph_.acquire_state(cell, h);
       }
