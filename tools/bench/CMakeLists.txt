@@ -34,6 +34,13 @@ target_compile_definitions(auvplan-profile-replan PRIVATE
   AUVPLAN_MOVINGAI_DEFAULT_DIR="${AUVPLAN_BENCH_MOVINGAI_DIR}")
 auvplan_warnings(auvplan-profile-replan)
 
+# auvplan-lattice-census: what a 3D lattice first plan touches (states,
+# cells, queue), for sizing compressed lattice storage. docs/performance.md.
+add_executable(auvplan-lattice-census lattice_census.cpp)
+target_include_directories(auvplan-lattice-census PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(auvplan-lattice-census PRIVATE auvplan::core auvplan_port_linux)
+auvplan_warnings(auvplan-lattice-census)
+
 # auvplan-distance-field-bench: incremental distance-field updates (4x4x4
 # block in 128^3 at r_max 3 and 15, one isolated cell in 128x128x32 at 15),
 # side by side with DynamicEDT3D (libdynamicedt3d-dev) when it is installed;

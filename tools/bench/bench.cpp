@@ -69,6 +69,10 @@ struct Spec {
   bool scenarios = true;       ///< b and c as well as a (the scaling curve runs a only)
   bool slices = true;          ///< step(n) slice times
   double restart_ratio = 0.0;  ///< PlannerConfig::replan_restart_ratio (--restart-ratio)
+  /// Compressed lattice storage: PlannerConfig::lattice_cells and
+  /// queue_capacity as fractions of the map's cells (0: the defaults).
+  double lattice_cells_per_cell = 0;
+  double queue_per_cell = 0;
 };
 
 struct Scenario {
@@ -99,6 +103,8 @@ struct Result {
   double path_cost = 0;
   std::uint32_t path_cells = 0;
   std::uint32_t queue_high_water = 0, queue_capacity = 0;
+  std::uint32_t queue_peak = 0;                             ///< over every restart
+  std::uint32_t lattice_cells = 0, lattice_cells_peak = 0;  ///< compressed lattice pool
   Scenario sc[3];
   std::vector<Slices> slices;
   int mismatches = 0;
@@ -193,6 +199,11 @@ class Runner {
     }
     r.queue_high_water = p.stats().search.queue_high_water;
     r.queue_capacity = p.stats().search.queue_capacity;
+    r.queue_peak = p.stats().queue_peak;
+    if constexpr (kLattice) {
+      r.lattice_cells = p.stats().lattice_cells;
+      r.lattice_cells_peak = p.stats().lattice_cells_peak;
+    }
     r.ok = r.mismatches == 0;
     if (!r.ok && r.error.empty()) r.error = "incremental cost differs from the from-scratch cost";
     return r;
@@ -203,6 +214,12 @@ class Runner {
     cfg_.dims = spec_.dims;
     cfg_.corner_cutting = spec_.corner_cutting;
     cfg_.replan_restart_ratio = spec_.restart_ratio;
+    {
+      const double cells =
+          static_cast<double>(spec_.dims.width) * spec_.dims.height * spec_.dims.depth;
+      cfg_.lattice_cells = static_cast<std::uint32_t>(spec_.lattice_cells_per_cell * cells);
+      cfg_.queue_capacity = static_cast<std::uint32_t>(spec_.queue_per_cell * cells);
+    }
     std::vector<std::uint8_t> map;
     if (!spec_.movingai.empty()) {
       if (!read_movingai(spec_.movingai, cfg_.dims, map, start_, goal_)) {
@@ -543,12 +560,22 @@ std::vector<Spec> workload_set(const Options& o) {
       }
     }
     for (const Dims& d : {Dims{64, 64, 64}, Dims{128, 128, 128}, Dims{256, 256, 64}}) {
-      if (m == Mode::kLattice && d.width > 64) continue;  // 1.7 GB at 128^3, see docs
+      // dense lattice: 1.7 GB at 128^3; the compressed one runs 128^3 10 %
+      const bool packed = m == Mode::kLattice && d.width == 128 && d.depth == 128;
+      if (m == Mode::kLattice && d.width > 64 && !packed) continue;
       const Dims dq = q ? Dims{d.width / 4, d.height / 4, d.depth / 4} : d;
       const bool big = d.width > 64;
       for (double dens : {0.10, 0.20}) {
+        if (packed && dens > 0.15) continue;
         Spec s = make(3, dq, dens, false, m, q ? 1 : (big ? 3 : 5));
-        if (m == Mode::kLattice) s.repeats = q ? 1 : 3;
+        if (m == Mode::kLattice) s.repeats = q ? 1 : (packed ? 1 : 3);
+        if (packed) {
+          // pool and queue sized from the first plan's peaks (docs/performance.md),
+          // with more room on the small quick map (its frontier is a larger share)
+          s.lattice_cells_per_cell = q ? 0.5 : 0.25;
+          s.queue_per_cell = q ? 3.0 : 0.75;
+          s.name += "-packed";
+        }
         s.slices = m == Mode::kPlain;
         v.push_back(s);
       }
@@ -645,6 +672,10 @@ void print_row(const Result& r) {
     if (k == 0) std::printf(" %6.0f", rep > 0 ? scr / rep : 0.0);
   }
   std::printf(" | %7.1e\n", r.max_rel_diff);
+  if (r.spec.lattice_cells_per_cell > 0) {
+    std::printf("%-32s   lattice pool %u cells, peak %u; queue %u, peak %u\n", "", r.lattice_cells,
+                r.lattice_cells_peak, r.queue_capacity, r.queue_peak);
+  }
   for (const Slices& s : r.slices) {
     std::printf("%-32s   step(%u): %zu slices, p50 %.1f us, p99 %.1f us, max %.1f us\n", "", s.n,
                 s.count, s.p50_us, s.p99_us, s.max_us);
@@ -700,9 +731,11 @@ void write_json(const std::string& path, const std::vector<Result>& work,
         << ", \"ns_per_neighbour\": " << (fe > 0 ? ft / fe / r.neighbours * 1e9 : 0.0)
         << ", \"bytes_per_cell\": " << r.bytes_per_cell << ", \"arena_bytes\": " << r.arena_bytes
         << ", \"queue_high_water\": " << r.queue_high_water
-        << ", \"queue_capacity\": " << r.queue_capacity << ", \"path_cost\": " << r.path_cost
-        << ", \"path_cells\": " << r.path_cells << ", \"max_rel_cost_diff\": " << r.max_rel_diff
-        << ",\n     \"replans\": {";
+        << ", \"queue_capacity\": " << r.queue_capacity << ", \"queue_peak\": " << r.queue_peak
+        << ", \"lattice_cells\": " << r.lattice_cells
+        << ", \"lattice_cells_peak\": " << r.lattice_cells_peak
+        << ", \"path_cost\": " << r.path_cost << ", \"path_cells\": " << r.path_cells
+        << ", \"max_rel_cost_diff\": " << r.max_rel_diff << ",\n     \"replans\": {";
       bool first = true;
       for (const Scenario& s : r.sc) {
         if (!s.ran) continue;
