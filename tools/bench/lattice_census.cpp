@@ -7,6 +7,8 @@
 // fractions of the cells (compressed storage; then only the plan's figures
 // and the pool's peak are printed). docs/performance.md, "Compressed
 // lattice storage". Dense storage at 128^3 needs 1.9 GB.
+//   valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*plan_once*'
+//     BUILD/tools/bench/auvplan-lattice-census 32 0.1 [0.5 3]
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -40,6 +42,9 @@ Cell free_near(const P& p, const Cell& corner) {
   }
   return corner;
 }
+
+// The first plan, for callgrind --toggle-collect='*plan_once*'.
+__attribute__((noinline)) Status plan_once(P& p) { return p.plan(); }
 
 unsigned long long ull(std::uint64_t v) { return static_cast<unsigned long long>(v); }
 
@@ -84,7 +89,7 @@ int main(int argc, char** argv) {
   (void)p->set_goal(g);
   (void)p->set_start(s);
   const auto t0 = std::chrono::steady_clock::now();
-  const Status st = p->plan();
+  const Status st = plan_once(*p);
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   const auto& stats = p->stats();
