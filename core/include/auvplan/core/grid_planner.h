@@ -551,8 +551,8 @@ class GridPlanner {
     reuse_valid_ = false;  // the reset changes every g without marks
     if (has_goal_ && has_start_) {
       if constexpr (kLattice) graph_.reset_blocks();  // the reset clears every id's g
-      start_ = start_state();  // fits: the pool was just emptied
-      search_.restart(start_);  // also lifts the raise limit
+      start_ = start_state();                         // fits: the pool was just emptied
+      search_.restart(start_);                        // also lifts the raise limit
       live_ = true;
       fresh_ = true;
       consistent_once_ = false;

@@ -99,18 +99,22 @@ class LatticeGraph {
   /// (all its states at g = rhs = inf). O(1).
   [[nodiscard]] std::uint32_t state(std::uint32_t cell, int heading) const noexcept {
     const std::uint32_t b = block_of(cell);
-    return b == kNone ? kNone : b * static_cast<std::uint32_t>(kHeadings) +
-                                    static_cast<std::uint32_t>(heading);
+    return b == kNone
+               ? kNone
+               : b * static_cast<std::uint32_t>(kHeadings) + static_cast<std::uint32_t>(heading);
   }
   /// state(), giving the cell a block first if it has none; kNone (and
   /// overflowed()) when the pool is full. O(1).
   [[nodiscard]] std::uint32_t acquire_state(std::uint32_t cell, int heading) const noexcept {
     const std::uint32_t b = acquire(cell);
-    return b == kNone ? kNone : b * static_cast<std::uint32_t>(kHeadings) +
-                                    static_cast<std::uint32_t>(heading);
+    return b == kNone
+               ? kNone
+               : b * static_cast<std::uint32_t>(kHeadings) + static_cast<std::uint32_t>(heading);
   }
   /// Whether the cell has a block. O(1).
-  [[nodiscard]] bool has_block(std::uint32_t cell) const noexcept { return block_of(cell) != kNone; }
+  [[nodiscard]] bool has_block(std::uint32_t cell) const noexcept {
+    return block_of(cell) != kNone;
+  }
   [[nodiscard]] std::uint32_t cell_of(std::uint32_t s) const noexcept {
     const std::uint32_t b = s / static_cast<std::uint32_t>(kHeadings);
     return dense_ ? b : owner_[b];
