@@ -201,9 +201,9 @@ class GridPlanner {
     /// path (PlannerConfig::reuse_path_suffix), since init.
     std::uint64_t path_extracted = 0;
     std::uint64_t path_reused = 0;
-    /// Lattice mode: cell blocks of the pool (PlannerConfig::lattice_cells;
-    /// every storage cell when dense) and the most in use at once since
-    /// init(), over every restart. Updated in O(1) per step().
+    /// Lattice mode: cell blocks of the pool (PlannerConfig::lattice_cells)
+    /// and the most in use at once since init(), over every restart (both
+    /// every storage cell when dense). Updated in O(1) per step().
     std::uint32_t lattice_cells = 0;
     std::uint32_t lattice_cells_peak = 0;
   };
@@ -613,7 +613,9 @@ class GridPlanner {
     return field_pending() || cur_active_ || ring_size_ != 0 || sweep_ || all_;
   }
 
-  /// The last consistent path, start to goal inclusive (storage indices).
+  /// The last consistent path, start to goal inclusive (storage indices; in
+  /// lattice mode cell x kHeadings + heading, which are the graph's search
+  /// ids only with dense storage: PlannerConfig::lattice_cells).
   [[nodiscard]] std::uint32_t path_size() const noexcept { return stats_.path_length; }
   [[nodiscard]] std::uint32_t path_index(std::uint32_t k) const noexcept {
     AUVPLAN_ASSERT(k < stats_.path_length);
