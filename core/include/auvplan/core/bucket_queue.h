@@ -67,7 +67,7 @@ class BucketQueue {
            arena_bytes_for<heap_detail::KeyBits>(slots(capacity)) +
            arena_bytes_for<Cold>(slots(capacity)) +
            arena_bytes_for<std::uint32_t>(list_cap(capacity)) +
-           arena_bytes_for<std::uint32_t>(kBuckets);
+           arena_bytes_for<std::uint32_t>(kBuckets) + arena_bytes_for<std::uint32_t>(kBuckets);
   }
 
   /// Ids are 0..ids-1; at most `capacity` of them are queued at once.
@@ -85,8 +85,9 @@ class BucketQueue {
     cold_ = arena.take<Cold>(slots(capacity));
     prev_ = arena.take<std::uint32_t>(list_cap(capacity));
     head_ = arena.take<std::uint32_t>(kBuckets);
+    tail_ = arena.take<std::uint32_t>(kBuckets);
     if (pos_ == nullptr || key_ == nullptr || cold_ == nullptr || prev_ == nullptr ||
-        head_ == nullptr) {
+        head_ == nullptr || tail_ == nullptr) {
       return Status::kCapacityExceeded;
     }
     ids_ = ids;
@@ -362,7 +363,8 @@ class BucketQueue {
  private:
   Buckets buckets() noexcept {
     static_assert(unordered_detail::kRing == kBuckets, "the ring heads serve both");
-    return Buckets{pos_, key_, cold_, head_, heap_size_, high_water_, front_, capacity_};
+    return Buckets{pos_,       key_,        cold_,  head_,    tail_,
+                   heap_size_, high_water_, front_, capacity_};
   }
 
   // Slots: the capacity plus kArity - 1 spare ones, so that the gap between
@@ -550,6 +552,7 @@ class BucketQueue {
   std::uint32_t* prev_ =
       nullptr;  ///< per list slot, top down: previous slot, or kHeadTag + ring slot
   std::uint32_t* head_ = nullptr;    ///< first slot of each ring slot's list
+  std::uint32_t* tail_ = nullptr;    ///< the unordered phase's list tails
   std::uint64_t bits_[kWords] = {};  ///< ring slots whose list is not empty
   double scale_ = kDefaultBucketScale;
   std::uint64_t cur_ = 0;          ///< bucket of the last settled top

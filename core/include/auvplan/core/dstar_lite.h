@@ -276,7 +276,8 @@ class DStarLite {
       if constexpr (kSweeps) {
         if (phase_ == Phase::kSweep) {
           const std::uint32_t at = heap_.unordered_front();
-          if (at == Queue::kAbsent || sweep_reached_start()) {
+          if (at == Queue::kAbsent || sweep_reached_start() ||
+              sweep_reopens_ > kReopenFloor + sweep_pops_ / kReopenShare) {
             begin_ordering();
             continue;
           }
@@ -385,6 +386,8 @@ class DStarLite {
       if (weight_ == 1.0) {
         heap_.begin_unordered(0);
         phase_ = Phase::kSweep;
+        sweep_pops_ = 0;
+        sweep_reopens_ = 0;
       }
     }
     graph_->for_each_goal([this](std::uint32_t goal) { set_rhs(goal, 0.0); });
@@ -416,6 +419,14 @@ class DStarLite {
     return heap_.front_bucket() >= unordered_detail::bucket_of(rs + km_);
   }
 
+  // The sweep gives way to the exact order when more than 1/kReopenShare of
+  // its expansions (past kReopenFloor) settle a state again: on open water
+  // whole plateaus of equal keys share a bucket, and their arbitrary order
+  // then settles states before their best value arrives, over and over
+  // (docs/performance.md). The heap's k2 order settles each state once.
+  static constexpr std::uint64_t kReopenShare = 16;
+  static constexpr std::uint64_t kReopenFloor = 256;
+
   // An expansion of the sweep: the same arithmetic as expand_top's
   // overconsistent branch (every queued state is overconsistent here: no
   // cost has risen since the restart), with the bucket of k1 for the key.
@@ -428,6 +439,8 @@ class DStarLite {
       (void)heap_.unordered_update_at(at_u, u, b, rhs_u);
       return;
     }
+    ++sweep_pops_;
+    if (g_[u] != kInfinity) ++sweep_reopens_;  // settled before, too early
     g_[u] = rhs_u;
     mark_changed(u);
     heap_.unordered_erase(at_u);
@@ -828,6 +841,8 @@ class DStarLite {
   std::uint32_t order_next_ = 0;     ///< next slot to give its key
   std::uint32_t heapify_next_ = 0;   ///< inner nodes left to sift down
   std::uint64_t sift_ticks_ = 0;     ///< charge of one sift-down
+  std::uint64_t sweep_pops_ = 0;     ///< the sweep's expansions so far
+  std::uint64_t sweep_reopens_ = 0;  ///< of which settled a state again
   bool raising_ = false;            ///< an underconsistent expansion is half done
   bool raise_rhs_pending_ = false;  ///< continue_raise() derives raise_u_'s rhs last
   std::uint32_t raise_u_ = 0;

@@ -48,7 +48,7 @@ class IndexedHeap {
     return arena_bytes_for<std::uint32_t>(ids) +
            arena_bytes_for<heap_detail::KeyBits>(key_slots(capacity)) +
            arena_bytes_for<Cold>(capacity) +
-           arena_bytes_for<std::uint32_t>(unordered_detail::kRing);
+           arena_bytes_for<std::uint32_t>(2U * unordered_detail::kRing);
   }
 
   /// Ids are 0..ids-1; at most `capacity` of them are queued at once.
@@ -57,7 +57,7 @@ class IndexedHeap {
     pos_ = arena.take<std::uint32_t>(ids);
     key_ = arena.take<heap_detail::KeyBits>(key_slots(capacity));
     cold_ = arena.take<Cold>(capacity);
-    head_ = arena.take<std::uint32_t>(unordered_detail::kRing);
+    head_ = arena.take<std::uint32_t>(2U * unordered_detail::kRing);
     if (pos_ == nullptr || key_ == nullptr || cold_ == nullptr || head_ == nullptr) {
       return Status::kCapacityExceeded;
     }
@@ -237,7 +237,8 @@ class IndexedHeap {
 
  private:
   Buckets buckets() noexcept {
-    return Buckets{pos_, key_, cold_, head_, size_, high_water_, front_, capacity_};
+    return Buckets{pos_,  key_,        cold_,  head_, head_ + unordered_detail::kRing,
+                   size_, high_water_, front_, capacity_};
   }
 
   // Key slots: the queue plus kArity - 1 spare ones, so that all kArity
@@ -322,7 +323,7 @@ class IndexedHeap {
   std::uint32_t* pos_ = nullptr;
   heap_detail::KeyBits* key_ = nullptr;  ///< key_slots(capacity_) slots
   Cold* cold_ = nullptr;                 ///< payload and id, moved with the key
-  std::uint32_t* head_ = nullptr;        ///< the unordered phase's bucket heads
+  std::uint32_t* head_ = nullptr;        ///< the unordered phase's bucket heads, then tails
   std::uint64_t front_ = 0;              ///< the unordered phase's lowest bucket
   std::uint32_t ids_ = 0;
   std::uint32_t capacity_ = 0;

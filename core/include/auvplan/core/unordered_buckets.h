@@ -3,7 +3,7 @@
 // first plan's sweep"), its queue is a set of k1 buckets, each an unsorted
 // doubly linked list, and is ordered into the queue's heap when the sweep
 // ends. It lives in the queue's own arrays, so it costs no memory but a
-// ring of kRing list heads:
+// ring of kRing list heads and tails (2 KiB):
 //
 // - the position index (id -> slot) and the payload/id array are the
 //   heap's, so the queue's slot(), value_at(), contains(), value() and
@@ -60,6 +60,7 @@ struct Buckets {
   heap_detail::KeyBits* key;
   Cold* cold;
   std::uint32_t* head;  ///< kRing list heads
+  std::uint32_t* tail;  ///< kRing list tails (a bucket is a FIFO)
   std::uint32_t& size;
   std::uint32_t& high_water;
   std::uint64_t& front;
@@ -68,7 +69,10 @@ struct Buckets {
   /// Empty ring, front at `bucket`. O(kRing).
   void begin(std::uint64_t bucket) noexcept {
     AUVPLAN_ASSERT(size == 0);
-    for (std::uint32_t r = 0; r < kRing; ++r) head[r] = kAbsent;
+    for (std::uint32_t r = 0; r < kRing; ++r) {
+      head[r] = kAbsent;
+      tail[r] = kAbsent;
+    }
     front = bucket;
   }
   /// O(kRing): the front only advances, O(1) amortised over a sweep.
@@ -114,12 +118,17 @@ struct Buckets {
       pos[cold[p].id] = p;
       const std::uint32_t next = next_of(p);
       const std::uint32_t prev = prev_of(p);
+      const std::uint32_t r = static_cast<std::uint32_t>(bucket_at(p)) & (kRing - 1U);
       if (prev != kAbsent) {
         set_links(prev, p, prev_of(prev));
       } else {
-        head[bucket_at(p) & (kRing - 1U)] = p;
+        head[r] = p;
       }
-      if (next != kAbsent) set_links(next, next_of(next), p);
+      if (next != kAbsent) {
+        set_links(next, next_of(next), p);
+      } else {
+        tail[r] = p;
+      }
     }
     key[last] = sentinel;
   }
@@ -134,22 +143,36 @@ struct Buckets {
   void set_links(std::uint32_t p, std::uint32_t next, std::uint32_t prev) noexcept {
     key[p] = heap_detail::make_bits(bucket_at(p), (static_cast<std::uint64_t>(next) << 32U) | prev);
   }
+  // Appends p to its bucket's list (first in, first out: on a plateau of
+  // equal keys, open water, the oldest entries, nearer the goal, go first,
+  // so fewer states are settled before their best value reaches them; last
+  // in, first out was 10 % faster on the bench maps but settled states
+  // again and again on open water).
   void link(std::uint32_t p, std::uint64_t bucket) noexcept {
-    std::uint32_t& h = head[bucket & (kRing - 1U)];
-    const std::uint32_t old = h;
-    key[p] = heap_detail::make_bits(bucket, (static_cast<std::uint64_t>(old) << 32U) | kAbsent);
-    if (old != kAbsent) set_links(old, next_of(old), p);
-    h = p;
+    const std::uint32_t r = static_cast<std::uint32_t>(bucket) & (kRing - 1U);
+    const std::uint32_t old = tail[r];
+    key[p] = heap_detail::make_bits(bucket, (static_cast<std::uint64_t>(kAbsent) << 32U) | old);
+    if (old != kAbsent) {
+      set_links(old, p, prev_of(old));
+    } else {
+      head[r] = p;
+    }
+    tail[r] = p;
   }
   void unlink(std::uint32_t p) noexcept {
     const std::uint32_t next = next_of(p);
     const std::uint32_t prev = prev_of(p);
+    const std::uint32_t r = static_cast<std::uint32_t>(bucket_at(p)) & (kRing - 1U);
     if (prev != kAbsent) {
       set_links(prev, next, prev_of(prev));
     } else {
-      head[bucket_at(p) & (kRing - 1U)] = next;
+      head[r] = next;
     }
-    if (next != kAbsent) set_links(next, next_of(next), prev);
+    if (next != kAbsent) {
+      set_links(next, next_of(next), prev);
+    } else {
+      tail[r] = prev;
+    }
   }
 };
 
