@@ -140,18 +140,21 @@ class Runner {
     r.executed.has_metrics = true;
 
     if (sensing_) {
-      const std::int64_t learned = sense(r, vehicle, heading);
-      if (learned < 0) return true;
+      const std::int64_t learned = sense(vehicle, heading);
       r.totals.discovered += static_cast<std::uint64_t>(learned);
     }
     std::uint64_t expansions = 0;
     std::int64_t micros = 0;
-    const Status st = timed_plan(*planner_, expansions, micros);
+    Status st = Status::kOk;
+    if (sensing_) {
+      if (!mission_plan(r, vehicle, heading, expansions, micros, st)) return true;
+    } else {
+      st = timed_plan(*planner_, expansions, micros);
+    }
     // after plan(): the distance field is current once the planner has run
     if (planner_->cost().dangerous(planner_->grid().index(vehicle))) r.executed.metrics.num += 1.0;
     r.initial_expansions = expansions;
     r.initial_micros = micros;
-    account(r, expansions);
     if (st == Status::kOk) {
       r.initial = record(route, M::kCount);
     } else {
@@ -212,23 +215,24 @@ class Runner {
       }
       std::int64_t learned = 0;
       if (sensing_) {
-        learned = sense(r, vehicle, heading);
-        if (learned < 0) return true;
+        learned = sense(vehicle, heading);
         r.totals.discovered += static_cast<std::uint64_t>(learned);
         rp.discovered = learned;
       }
       // a sensor mission replans when it learned something; a scripted
       // one when its events fired
       if (sensing_ ? learned == 0 : !events) continue;
-      for (Planner* p : {planner_, baseline_}) {
-        if (p != nullptr && !core_ok(r, p->set_start(vehicle, heading), "start")) return true;
-      }
       rp.after_moves = moves;
       rp.at = vehicle;
-      const Status rs = timed_plan(*planner_, rp.expansions, rp.micros);
+      Status rs = Status::kOk;
+      if (sensing_) {
+        if (!mission_plan(r, vehicle, heading, rp.expansions, rp.micros, rs)) return true;
+      } else {
+        if (!core_ok(r, planner_->set_start(vehicle, heading), "start")) return true;
+        rs = timed_plan(*planner_, rp.expansions, rp.micros);
+      }
       rp.rederived = planner_->stats().rederived - rederived0;
       rp.field_changed = planner_->stats().field_reports - field0;
-      account(r, rp.expansions);
       ++r.totals.replans;
       if (rs == Status::kOk) rp.plan = record(route, heading);
       r.replans.push_back(rp);
@@ -277,33 +281,62 @@ class Runner {
     return &p == baseline_ ? baseline_calls(f) : incremental_calls(f);
   }
 
-  // plan() (after restart() when `fresh`), in one CPU-time interval.
-  Status timed_plan(Planner& p, std::uint64_t& expansions, std::int64_t& micros,
-                    bool fresh = false) {
+  // plan() of a scripted run (no baseline).
+  Status timed_plan(Planner& p, std::uint64_t& expansions, std::int64_t& micros) {
     const std::uint64_t before = p.stats().search.expansions;
-    const std::int64_t c0 = cpu_nanos();
     const auto t0 = Clock::now();
-    const Status st = on_own_planner(p, [&p, fresh] {
-      if (fresh) p.restart();
-      return p.plan();
-    });
+    const Status st = on_own_planner(p, [&p] { return p.plan(); });
     micros = micros_since(t0);
-    cpu_[&p == baseline_ ? 1 : 0] += cpu_nanos() - c0;
     expansions = p.stats().search.expansions - before;
     return st;
   }
 
-  // Mission totals: the incremental plan just made, and the baseline
-  // planning the same situation from scratch (it was told the same changes).
-  void account(RunResult& r, std::uint64_t expansions) {
-    if (baseline_ == nullptr) return;
+  // A sensor mission's plan: each planner is told the cells just learned
+  // (changes_), the vehicle's cell and heading, and plans (the baseline
+  // from scratch: restart() first), all in one thread-CPU interval per
+  // planner; the two intervals are back to back, so one clock read ends
+  // the first and starts the second (a read costs about 0.4 us here, as
+  // much as a small replan's search). `micros` is the wall time of the
+  // incremental plan() alone. False: a core call failed (r holds it).
+  bool mission_plan(RunResult& r, const Cell& vehicle, int heading, std::uint64_t& expansions,
+                    std::int64_t& micros, Status& planned) {
+    Status told[2] = {Status::kOk, Status::kOk};
+    Status result[2] = {Status::kOk, Status::kOk};
+    const std::uint64_t before[2] = {planner_->stats().search.expansions,
+                                     baseline_->stats().search.expansions};
+    std::int64_t clock[3] = {cpu_nanos(), 0, 0};
+    for (int k = 0; k < 2; ++k) {
+      Planner& p = k == 0 ? *planner_ : *baseline_;
+      result[k] = on_own_planner(p, [&, k] {
+        for (const Cell& q : changes_) {
+          told[k] = p.set_blocked(q, truth_[local(q)] != 0U);
+          if (told[k] != Status::kOk) return told[k];
+        }
+        told[k] = p.set_start(vehicle, heading);
+        if (told[k] != Status::kOk) return told[k];
+        if (k == 1) {
+          p.restart();
+          return p.plan();
+        }
+        const auto t0 = Clock::now();
+        const Status st = p.plan();
+        micros = micros_since(t0);
+        return st;
+      });
+      clock[k + 1] = cpu_nanos();
+      cpu_[k] += clock[k + 1] - clock[k];
+    }
+    changes_.clear();
+    for (int k = 0; k < 2; ++k) {
+      if (!core_ok(r, told[k], "sensor")) return false;
+    }
+    expansions = planner_->stats().search.expansions - before[0];
     r.totals.expansions += expansions;
-    std::uint64_t be = 0;
-    std::int64_t bm = 0;
-    (void)timed_plan(*baseline_, be, bm, true);
-    r.totals.baseline_expansions += be;
+    r.totals.baseline_expansions += baseline_->stats().search.expansions - before[1];
     r.totals.micros = cpu_[0] / 1000;
     r.totals.baseline_micros = cpu_[1] / 1000;
+    planned = result[0];
+    return true;
   }
 
   std::size_t local(const Cell& c) const {
@@ -351,8 +384,9 @@ class Runner {
   // cell within the range, inside the field of view and in line of sight
   // (the segment between the centres crosses no blocked cell before it),
   // plus its neighbours (always: contact), takes its true state. Returns the
-  // number of cells whose state changed for the planner, or -1 on failure.
-  std::int64_t sense(RunResult& r, const Cell& v, int heading) {
+  // number of cells whose state changed for the planner; they wait in
+  // changes_ for mission_plan(), which tells the planners.
+  std::int64_t sense(const Cell& v, int heading) {
     Vec3 dir = Vec3::Zero();
     if (heading != Planner::kNoHeading) {
       const auto m = M::move(heading);
@@ -380,21 +414,7 @@ class Runner {
           [&](const Cell& q) { return truth_[local(q)] != 0U; },
           [&](const Cell& q) { seen[local(q)] = static_cast<std::int32_t>(move_); });
     }
-    // tell both planners, each timed (part of their planning work)
-    for (int k = 0; k < 2; ++k) {
-      Planner* p = k == 0 ? planner_ : baseline_;
-      const std::int64_t c0 = cpu_nanos();
-      const Status told = on_own_planner(*p, [&] {
-        for (const Cell& q : changes_) {
-          const Status st = p->set_blocked(q, truth_[local(q)] != 0U);
-          if (st != Status::kOk) return st;
-        }
-        return Status::kOk;
-      });
-      cpu_[k] += cpu_nanos() - c0;
-      if (!core_ok(r, told, "sensor")) return -1;
-    }
-    changes_.clear();
+    // the planners are told by the next mission_plan() (changes_)
     return learned;
   }
 

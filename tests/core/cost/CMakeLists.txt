@@ -48,6 +48,7 @@ auvplan_cost_test(cost_energy_test energy_test.cpp)
 auvplan_cost_test(cost_metrics_test metrics_test.cpp)
 auvplan_cost_test(cost_replan_ratio_test replan_ratio_test.cpp HEAVY)
 auvplan_cost_test(cost_regression_test regression_test.cpp)
+auvplan_cost_test(cost_discovery_random_test discovery_random_test.cpp)
 
 # Replaces the global allocator (tests/support/counting_alloc.h): its own
 # executable. Eigen's check is on too.
