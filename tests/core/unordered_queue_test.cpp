@@ -201,8 +201,8 @@ TYPED_TEST(UnorderedQueue, SweepThenOrderedHeapMatchesTwin) {
         twin.erase(id);
         continue;
       }
-      const double k1 = static_cast<double>(q.front_bucket()) / kBucketsPerUnit +
-                        rng.uniform() * 6.0 - 1.0;
+      const double k1 =
+          static_cast<double>(q.front_bucket()) / kBucketsPerUnit + rng.uniform() * 6.0 - 1.0;
       const double value = static_cast<double>(rng.range(0, 50));
       const Status st = q.push_or_update(id, Key{k1, value}, value);
       if (twin.count(id) == 0 && twin.size() == capacity) {

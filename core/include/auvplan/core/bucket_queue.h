@@ -299,8 +299,8 @@ class BucketQueue {
   /// O(kBuckets), O(1) amortised over a sweep.
   [[nodiscard]] std::uint32_t unordered_front() noexcept { return buckets().first(); }
   [[nodiscard]] std::uint32_t id_at(std::uint32_t p) const noexcept { return cold_[p].id; }
-  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id,
-                                           std::uint64_t bucket, double value) noexcept {
+  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id, std::uint64_t bucket,
+                                           double value) noexcept {
     return buckets().update_at(p, id, bucket, value);
   }
   void unordered_erase(std::uint32_t p) noexcept { buckets().erase(p, sentinel()); }
@@ -363,8 +363,7 @@ class BucketQueue {
  private:
   Buckets buckets() noexcept {
     static_assert(unordered_detail::kRing == kBuckets, "the ring heads serve both");
-    return Buckets{pos_,       key_,        cold_,  head_,    tail_,
-                   heap_size_, high_water_, front_, capacity_};
+    return Buckets{pos_, key_, cold_, head_, tail_, heap_size_, high_water_, front_, capacity_};
   }
 
   // Slots: the capacity plus kArity - 1 spare ones, so that the gap between

@@ -93,11 +93,10 @@ class DStarLite {
   /// faster: its heap stays small and in cache), else IndexedHeap.
   using Queue =
       std::conditional_t<dstar_detail::BucketQueued<Graph>::value, BucketQueue, IndexedHeap>;
-  /// Whether a search from scratch sweeps (Graph::kSweep): until its start is reached, or a change arrives, the
-  /// queue is unordered in buckets of k1 (unordered_buckets.h),
-  /// then it is ordered into the heap and the search goes on exactly as
-  /// D* Lite. Same costs; the vertices it settles may differ among ties.
-  /// Only with heuristic weight 1 (keys then never fall: the scaled
+  /// Whether a search from scratch sweeps (Graph::kSweep): until its start is reached, or a change
+  /// arrives, the queue is unordered in buckets of k1 (unordered_buckets.h), then it is ordered
+  /// into the heap and the search goes on exactly as D* Lite. Same costs; the vertices it settles
+  /// may differ among ties. Only with heuristic weight 1 (keys then never fall: the scaled
   /// heuristic is consistent). docs/design.md, "The first plan's sweep".
   static constexpr bool kSweeps = dstar_detail::Sweeps<Graph>::value;
 
@@ -837,14 +836,14 @@ class DStarLite {
   bool resetting_ = false;
   std::uint32_t reset_next_ = 0;
   enum class Phase : std::uint8_t { kExact, kSweep, kOrdering };
-  Phase phase_ = Phase::kExact;  ///< see kSweeps
+  Phase phase_ = Phase::kExact;      ///< see kSweeps
   std::uint32_t order_next_ = 0;     ///< next slot to give its key
   std::uint32_t heapify_next_ = 0;   ///< inner nodes left to sift down
   std::uint64_t sift_ticks_ = 0;     ///< charge of one sift-down
   std::uint64_t sweep_pops_ = 0;     ///< the sweep's expansions so far
   std::uint64_t sweep_reopens_ = 0;  ///< of which settled a state again
-  bool raising_ = false;            ///< an underconsistent expansion is half done
-  bool raise_rhs_pending_ = false;  ///< continue_raise() derives raise_u_'s rhs last
+  bool raising_ = false;             ///< an underconsistent expansion is half done
+  bool raise_rhs_pending_ = false;   ///< continue_raise() derives raise_u_'s rhs last
   std::uint32_t raise_u_ = 0;
   double raise_g_old_ = 0.0;
   std::uint32_t raise_done_ = 0;

@@ -182,7 +182,6 @@ class IndexedHeap {
     }
   }
 
-
   // ---- The unordered phase (unordered_buckets.h) ----------------------
   // While DStarLite's search from scratch sweeps, the queue is unordered k1
   // buckets in these same arrays; order_key_at() and heapify_at() then make
@@ -203,8 +202,8 @@ class IndexedHeap {
   /// Inserts `id` (p == kAbsent) into `bucket` (from window_bucket()) or
   /// sets its payload and moves it there; kCapacityExceeded (no change)
   /// when a new id does not fit.
-  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id,
-                                           std::uint64_t bucket, double value) noexcept {
+  [[nodiscard]] Status unordered_update_at(std::uint32_t p, std::uint32_t id, std::uint64_t bucket,
+                                           double value) noexcept {
     return buckets().update_at(p, id, bucket, value);
   }
   /// Removes the entry in slot `p` (< size()).
@@ -237,7 +236,7 @@ class IndexedHeap {
 
  private:
   Buckets buckets() noexcept {
-    return Buckets{pos_,  key_,        cold_,  head_, head_ + unordered_detail::kRing,
+    return Buckets{pos_,  key_,        cold_,  head_,    head_ + unordered_detail::kRing,
                    size_, high_water_, front_, capacity_};
   }
 
