@@ -30,6 +30,8 @@ class IndexedHeap {
   static constexpr std::uint32_t kArity = 4;
   /// The top is always the minimum: no settle() step (BucketQueue has one).
   static constexpr bool kSettles = false;
+  /// The unordered phase's bucket heads, then its tails.
+  static constexpr std::size_t kRingWords = std::size_t{2} * unordered_detail::kRing;
 
   /// A queued element as the caller sees it (the heap stores it split up).
   struct Entry {
@@ -47,8 +49,7 @@ class IndexedHeap {
   static constexpr std::size_t bytes_required(std::uint32_t ids, std::uint32_t capacity) noexcept {
     return arena_bytes_for<std::uint32_t>(ids) +
            arena_bytes_for<heap_detail::KeyBits>(key_slots(capacity)) +
-           arena_bytes_for<Cold>(capacity) +
-           arena_bytes_for<std::uint32_t>(2U * unordered_detail::kRing);
+           arena_bytes_for<Cold>(capacity) + arena_bytes_for<std::uint32_t>(kRingWords);
   }
 
   /// Ids are 0..ids-1; at most `capacity` of them are queued at once.
@@ -57,7 +58,7 @@ class IndexedHeap {
     pos_ = arena.take<std::uint32_t>(ids);
     key_ = arena.take<heap_detail::KeyBits>(key_slots(capacity));
     cold_ = arena.take<Cold>(capacity);
-    head_ = arena.take<std::uint32_t>(2U * unordered_detail::kRing);
+    head_ = arena.take<std::uint32_t>(kRingWords);
     if (pos_ == nullptr || key_ == nullptr || cold_ == nullptr || head_ == nullptr) {
       return Status::kCapacityExceeded;
     }
