@@ -1,8 +1,8 @@
 // The unordered phase of D* Lite's queues (IndexedHeap, BucketQueue): while
 // a search from scratch sweeps (DStarLite::kSweeps, docs/design.md, "The
-// first plan's sweep"), its queue is a set of k1 buckets, each an unsorted
-// doubly linked list, and is ordered into the queue's heap when the sweep
-// ends. It lives in the queue's own arrays, so it costs no memory but a
+// first plan's sweep"), its queue is a set of k1 buckets, each a doubly
+// linked first-in first-out list (unsorted), and is ordered into the
+// queue's heap when the sweep ends. It lives in the queue's own arrays, so it costs no memory but a
 // ring of kRing list heads and tails (2 KiB):
 //
 // - the position index (id -> slot) and the payload/id array are the
