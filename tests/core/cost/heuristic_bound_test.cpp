@@ -14,7 +14,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -262,22 +261,6 @@ TEST(CostHeuristicBound, BuildIsSlicedIntoSteps) {
   EXPECT_TRUE(close_rel(late->start_cost(), early->start_cost()))
       << late->start_cost() << " vs " << early->start_cost();
   EXPECT_DOUBLE_EQ(late->cost().heuristic(5, 4, 3), early->cost().heuristic(5, 4, 3));
-}
-
-// The 2D length heuristic (grid_distance_2d) is grid_distance with dz = 0,
-// bit for bit, over every displacement of a 1024^2 map's span: the search's
-// keys, and so its expansions and paths, cannot tell them apart.
-TEST(CostHeuristicBound, TwoDDistanceIsTheThreeDOneBitForBit) {
-  std::uint64_t checked = 0;
-  for (std::int32_t dx = -1100; dx <= 1100; dx += 1) {
-    for (std::int32_t dy = -1100; dy <= 1100; dy += 7) {
-      const double a = auvplan::grid_distance(dx, dy, 0);
-      const double b = auvplan::grid_distance_2d(dx, dy);
-      ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << dx << " " << dy;
-      ++checked;
-    }
-  }
-  EXPECT_GT(checked, 600000U);
 }
 
 }  // namespace heuristic_bound

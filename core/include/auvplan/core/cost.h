@@ -68,12 +68,7 @@ struct LengthCost {
   }
   double heuristic_scale() const noexcept { return 1.0; }
   double heuristic(std::int32_t dx, std::int32_t dy, std::int32_t dz) const noexcept {
-    if constexpr (kDim == 2) {
-      (void)dz;  // 0 in 2D
-      return grid_distance_2d(dx, dy);
-    } else {
-      return grid_distance(dx, dy, dz);
-    }
+    return grid_distance(dx, dy, dz);
   }
   bool heuristic_pending() const noexcept { return false; }
   std::uint32_t build_heuristic(std::uint32_t /*max_units*/) noexcept { return 0; }

@@ -118,18 +118,4 @@ constexpr double grid_distance(std::int32_t dx, std::int32_t dy, std::int32_t dz
   return kSqrt3 * c + kSqrt2 * (b - c) + static_cast<double>(a - b);
 }
 
-/// grid_distance(dx, dy, 0), bit for bit (kSqrt3 * 0 + x == x), with one
-/// compare instead of a three-way sort: the 2D heuristic in the expansion
-/// loop. O(1).
-constexpr double grid_distance_2d(std::int32_t dx, std::int32_t dy) noexcept {
-  std::int32_t a = dx < 0 ? -dx : dx;
-  std::int32_t b = dy < 0 ? -dy : dy;
-  if (a < b) {
-    const std::int32_t t = a;
-    a = b;
-    b = t;
-  }
-  return kSqrt2 * b + static_cast<double>(a - b);
-}
-
 }  // namespace auvplan
