@@ -95,7 +95,6 @@ void order(Q& q, const std::map<std::uint32_t, Item>& twin, std::uint32_t ids, i
     q.heapify_at(i - 1U);
     if (++steps % slice == 0) check_same(q, twin, ids);
   }
-  q.end_ordering();
 }
 
 template <class Q>

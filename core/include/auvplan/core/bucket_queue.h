@@ -287,7 +287,7 @@ class BucketQueue {
   // While DStarLite's search from scratch sweeps, the queue is unordered k1
   // buckets in the heap part's slots (the lists are empty, the ring heads
   // serve the buckets); order_key_at() and heapify_at() then make all of
-  // it the heap part, and end_ordering() empties the ring again. The same
+  // it the heap part (begin_ordering() takes the ring back for the lists). The same
   // methods as IndexedHeap's, every one O(1) unless stated.
   using Buckets = unordered_detail::Buckets<Cold>;
   /// Precondition: empty(). O(kBuckets).
@@ -308,7 +308,7 @@ class BucketQueue {
   /// puts cur at the sweep's front; order_key_at(p, key) then lists an
   /// entry whose bucket is in the window (the last unkeyed entry fills slot
   /// p, and it returns false) or keeps it in slot p for the heap part
-  /// (true); heapify_at() orders the heap part, end_ordering() is a no-op.
+  /// (true); heapify_at() orders the heap part.
   /// O(kBuckets) / O(1) / O(log n) / O(1).
   void begin_ordering() noexcept {
     for (std::uint32_t j = 0; j < kBuckets; ++j) head_[j] = kAbsent;
@@ -349,7 +349,6 @@ class BucketQueue {
     const Cold c = cold_[i];  // a copy: the sift overwrites slot i
     sift_down(i, key_[i], c);
   }
-  void end_ordering() noexcept {}
   /// After a sweep was abandoned and the queue emptied: the ring heads are
   /// the lists' again. O(kBuckets).
   void forget_unordered() noexcept {

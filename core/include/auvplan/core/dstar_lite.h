@@ -183,7 +183,10 @@ class DStarLite {
   [[nodiscard]] double pending_heuristic_weight() const noexcept { return pending_weight_; }
   static constexpr double kMaxHeuristicWeight = 1e6;
 
-  /// The outgoing edges of `s` may have changed: recompute rhs(s). O(degree).
+  /// The outgoing edges of `s` may have changed: recompute rhs(s). O(degree);
+  /// during a first plan's sweep not ordered by order_queue() first, the
+  /// whole ordering as well, O(q log q) for q queued states (GridPlanner
+  /// always orders first, within its budget).
   /// Returns whether the search had to do it (false while a restart is
   /// pending: the fresh search will see the change anyway).
   bool state_changed(std::uint32_t s) noexcept {
@@ -254,7 +257,9 @@ class DStarLite {
   /// consistent and unreachable, kInProgress when the budget ran out first
   /// (or the raise limit was reached: raise_limited()),
   /// and kCapacityExceeded once the queue has refused an insertion (until
-  /// restart()). O(budget * degree * log queue).
+  /// restart()). O(budget * degree * log queue); a sweep's expansion is
+  /// O(degree) plus the scan of empty buckets to the next entry, at most
+  /// IndexedHeap's ring (256 reads, uncharged; O(1) amortised).
   [[nodiscard]] Status run(Work& w) noexcept {
     sync_start();
     const std::uint64_t used0 = w.used;
@@ -497,7 +502,6 @@ class DStarLite {
       --heapify_next_;
       heap_.heapify_at(heapify_next_);
     }
-    heap_.end_ordering();
     phase_ = Phase::kExact;
     return true;
   }

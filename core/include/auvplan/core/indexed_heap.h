@@ -212,7 +212,7 @@ class IndexedHeap {
   /// Ordering: begin_ordering(), then every slot below unordered_size()
   /// gets its key (order_key_at, which drops its links), then heapify_at(i)
   /// for each inner node i of unordered_size() entries from the last down
-  /// to 0 (O(log n) each), then end_ordering(). The heap is valid after it.
+  /// to 0 (O(log n) each). The heap is valid after the last.
   void begin_ordering() noexcept {}
   [[nodiscard]] std::uint32_t unordered_size() const noexcept { return size_; }
   /// Always true: the entry stays in slot p.
@@ -230,7 +230,6 @@ class IndexedHeap {
     const Cold c = cold_[i];  // a copy: the sift overwrites slot i
     sift_down(i, key_[i], c);
   }
-  void end_ordering() noexcept {}
   /// After a sweep was abandoned and the queue emptied: nothing to do here
   /// (begin_unordered() resets the ring).
   void forget_unordered() noexcept {}
